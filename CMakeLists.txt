@@ -38,7 +38,7 @@ target_compile_definitions(flapsim_options INTERFACE
 target_include_directories(flapsim_options INTERFACE ${CMAKE_SOURCE_DIR})
 
 # One static library per layer; each folder's CMakeLists.txt says what it may link (DESIGN.md).
-foreach(layer common kernels meshgen flight graph)
+foreach(layer common kernels meshgen flow graph run flight coupling)
   add_subdirectory(${layer})
 endforeach()
 add_subdirectory(apps)

@@ -3,7 +3,7 @@
 // this kind puts itself first in the list (whatever the static initialisation order).
 #include "apps/command.hpp"
 #include "apps/run_kinds.hpp"
-#include "graph/overset_case.hpp"
+#include "run/overset_case.hpp"
 
 namespace flapsim::app {
 
@@ -12,15 +12,15 @@ struct FirstRegistration {
   explicit FirstRegistration(RunKind k) { run_kinds().insert(run_kinds().begin(), std::move(k)); }
 };
 
-FirstRegistration reg({"overset", [](const Case& c) { return graph::is_overset_case(c); },
+FirstRegistration reg({"overset", [](const Case& c) { return run::is_overset_case(c); },
                        [](Case& c, const RunOptions& o) {
-                         graph::OversetCase oc = graph::read_overset_case(c);
-                         graph::RunSetup rs;
+                         run::OversetCase oc = run::read_overset_case(c);
+                         run::RunSetup rs;
                          rs.out = out_dir(o.out, oc.name);
                          rs.threads = o.threads;
                          rs.restart = o.restart;
                          rs.header = summary_header("run", c.file(), o.threads);
-                         int code = graph::run_overset(std::move(oc), rs);
+                         int code = run::run_overset(std::move(oc), rs);
                          std::printf("results: %s (summary.json, history.csv, fields/)\n", rs.out.c_str());
                          return code;
                        }});

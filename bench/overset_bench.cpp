@@ -32,6 +32,7 @@
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
 
 namespace {
 

@@ -11,11 +11,11 @@
 #include <tbb/task_arena.h>
 #include <memory>
 
-#include "graph/flow_solver.hpp"
+#include "flow/flow_solver.hpp"
 #include "meshgen/boxes.hpp"
 
 using namespace flapsim;
-using namespace flapsim::graph;
+using namespace flapsim::flow;
 
 namespace {
 

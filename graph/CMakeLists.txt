@@ -1,2 +1,3 @@
-# graph/: blocks, overset connectivity, TBB flow graph, dual-time driver, loads, fields, checkpoints.
-flapsim_layer(flapsim_graph LINKS flapsim_kernels flapsim_meshgen flapsim_common TBB::tbb)
+# graph/: many blocks — overset connectivity, the multi-block solver and the oneTBB flow graph
+# that schedules per-block sweeps and exchanges. Knows nothing of insects or case files.
+flapsim_layer(flapsim_graph LINKS flapsim_flow flapsim_kernels flapsim_meshgen flapsim_common TBB::tbb)

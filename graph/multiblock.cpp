@@ -24,11 +24,11 @@ MultiBlockSolver::MultiBlockSolver(MultiBlockSetup s)
   for (auto& l : conn_->links()) links.emplace_back(l.donor, l.receiver);
   PseudoGraph::Bodies f;
   f.sweep = [this](int bi) {
-    Block& b = b_[std::size_t(bi)];
-    fill_ghosts(b, b.q);   // periodic ghosts of receivers written by the last exchange
-    norms_[std::size_t(bi)] = residual<kernels::arch>(b, prm_, tt_);
-    lusgs_update(b, prm_, tt_);
-    apply_bcs(b, prm_, far_);
+    flow::Block& b = b_[std::size_t(bi)];
+    flow::fill_ghosts(b, b.q);   // periodic ghosts of receivers written by the last exchange
+    norms_[std::size_t(bi)] = flow::residual<kernels::arch>(b, prm_, tt_);
+    flow::lusgs_update(b, prm_, tt_);
+    flow::apply_bcs(b, prm_, far_);
   };
   f.gather = [this](int e) { gather(conn_->links()[std::size_t(e)], b_); };
   f.scatter = [this](int e) { scatter(conn_->links()[std::size_t(e)], b_); };
@@ -45,7 +45,7 @@ void MultiBlockSolver::place(double t) {
   auto t0 = std::chrono::steady_clock::now();
   arena_->execute([&] {
     for (std::size_t bi = 0; bi < b_.size(); ++bi)
-      if (motion_[bi]) apply_motion(b_[bi], motion_[bi](t));
+      if (motion_[bi]) flow::apply_motion(b_[bi], motion_[bi](t));
     conn_->update(b_);
   });
   timing_.connectivity += seconds_since(t0);
@@ -56,7 +56,7 @@ void MultiBlockSolver::exchange_all() {
   arena_->execute([&] {
     for (auto& l : conn_->links()) gather(l, b_);
     for (auto& l : conn_->links()) scatter(l, b_);
-    for (auto& b : b_) apply_bcs(b, prm_, far_);
+    for (auto& b : b_) flow::apply_bcs(b, prm_, far_);
   });
 }
 
@@ -81,7 +81,7 @@ void MultiBlockSolver::set_source(const std::function<std::array<double, 4>(doub
   }
 }
 
-kernels::ResNorms MultiBlockSolver::pseudo_iteration(const TimeTerm& tt) {
+kernels::ResNorms MultiBlockSolver::pseudo_iteration(const flow::TimeTerm& tt) {
   tt_ = tt;
   auto t0 = std::chrono::steady_clock::now();
   arena_->execute([&] { graph_->run(); });
@@ -90,7 +90,7 @@ kernels::ResNorms MultiBlockSolver::pseudo_iteration(const TimeTerm& tt) {
   return total_;
 }
 
-static double field_points(const std::vector<Block>& blocks) {
+static double field_points(const std::vector<flow::Block>& blocks) {
   double n = 0;
   for (auto& b : blocks)
     for (int k = b.lo[2]; k < b.hi[2]; ++k)
@@ -99,9 +99,9 @@ static double field_points(const std::vector<Block>& blocks) {
   return n;
 }
 
-PseudoReport MultiBlockSolver::iterate(const PseudoControl& pc, const std::string& where,
-                                       const std::function<bool(int, const PseudoReport&)>& on_iter, double res0) {
-  PseudoReport rep;
+flow::PseudoReport MultiBlockSolver::iterate(const flow::PseudoControl& pc, const std::string& where,
+                                       const std::function<bool(int, const flow::PseudoReport&)>& on_iter, double res0) {
+  flow::PseudoReport rep;
   const double np = std::max(1.0, field_points(b_));
   for (int it = 1; it <= pc.max_iterations; ++it) {
     kernels::ResNorms r = pseudo_iteration(tt_);
@@ -121,13 +121,13 @@ PseudoReport MultiBlockSolver::iterate(const PseudoControl& pc, const std::strin
   return rep;
 }
 
-PseudoReport MultiBlockSolver::solve_steady(const PseudoControl& pc, const std::function<bool(int, const PseudoReport&)>& on_iter,
+flow::PseudoReport MultiBlockSolver::solve_steady(const flow::PseudoControl& pc, const std::function<bool(int, const flow::PseudoReport&)>& on_iter,
                                             double res0) {
   tt_ = {};
   return iterate(pc, "steady iteration", on_iter, res0);
 }
 
-PseudoReport MultiBlockSolver::step(double dt, const PseudoControl& pc) {
+flow::PseudoReport MultiBlockSolver::step(double dt, const flow::PseudoControl& pc) {
   auto t0 = std::chrono::steady_clock::now();
   for (auto& b : b_) { b.qnm1 = b.qn; b.qn = b.q; }
   if (n_ == 0) tt_ = {1.0 / dt, 1.0 / dt, 0.0};   // BDF1 start-up
@@ -137,7 +137,7 @@ PseudoReport MultiBlockSolver::step(double dt, const PseudoControl& pc) {
   }
   place(t_ + dt);
   exchange_all();
-  PseudoReport r = iterate(pc, "step " + std::to_string(n_ + 1));
+  flow::PseudoReport r = iterate(pc, "step " + std::to_string(n_ + 1));
   dt_prev_ = dt;
   ++n_;
   timing_.steps += seconds_since(t0);

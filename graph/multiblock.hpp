@@ -11,23 +11,23 @@
 
 #include <tbb/task_arena.h>
 
-#include "graph/bc.hpp"
-#include "graph/flow_solver.hpp"
+#include "flow/bc.hpp"
+#include "flow/flow_solver.hpp"
 #include "graph/overset.hpp"
 #include "graph/pseudo_graph.hpp"
 
 namespace flapsim::graph {
 
-using MotionLaw = std::function<RigidState(double t)>;
+using MotionLaw = std::function<flow::RigidState(double t)>;
 
 struct MultiBlockSetup {
-  std::vector<Block> blocks;
+  std::vector<flow::Block> blocks;
   std::vector<MotionLaw> motion;        // per block; empty function: at rest
   std::vector<OversetFaces> faces;      // per block: overset faces (outer fringe layers)
   std::vector<std::array<int, 2>> wall_k;   // per block: k range of the wall (Connectivity)
   OversetOptions overset;
-  FlowParams prm;
-  FarState far;
+  flow::FlowParams prm;
+  flow::FarState far;
   int threads = 1;
 };
 
@@ -40,11 +40,11 @@ class MultiBlockSolver {
  public:
   explicit MultiBlockSolver(MultiBlockSetup s);
 
-  std::vector<Block>& blocks() { return b_; }
-  const std::vector<Block>& blocks() const { return b_; }
+  std::vector<flow::Block>& blocks() { return b_; }
+  const std::vector<flow::Block>& blocks() const { return b_; }
   Connectivity& connectivity() { return *conn_; }
   PseudoGraph& graph() { return *graph_; }
-  const FlowParams& params() const { return prm_; }
+  const flow::FlowParams& params() const { return prm_; }
   double time() const { return t_; }
   const MultiBlockTiming& timing() const { return timing_; }
 
@@ -54,12 +54,12 @@ class MultiBlockSolver {
   void set_source(const std::function<std::array<double, 4>(double, double, double)>& f);
 
   // One replay of the flow graph; norms summed over blocks in block order (field nodes only).
-  kernels::ResNorms pseudo_iteration(const TimeTerm& tt);
+  kernels::ResNorms pseudo_iteration(const flow::TimeTerm& tt);
   // Steady: on_iter(iteration, report) after each (false stops); res0: reference residual of
   // the relative tolerance (0: the first iterate's; a restart passes the original run's).
-  PseudoReport solve_steady(const PseudoControl& pc, const std::function<bool(int, const PseudoReport&)>& on_iter = {},
+  flow::PseudoReport solve_steady(const flow::PseudoControl& pc, const std::function<bool(int, const flow::PseudoReport&)>& on_iter = {},
                             double res0 = 0.0);
-  PseudoReport step(double dt, const PseudoControl& pc);
+  flow::PseudoReport step(double dt, const flow::PseudoControl& pc);
   // Moves the blocks to time t and rebuilds the connectivity (start, restart).
   void place(double t);
   long step_index() const { return n_; }
@@ -74,23 +74,23 @@ class MultiBlockSolver {
   }
 
  private:
-  std::vector<Block> b_;
+  std::vector<flow::Block> b_;
   std::vector<MotionLaw> motion_;
-  FlowParams prm_;
-  FarState far_;
+  flow::FlowParams prm_;
+  flow::FarState far_;
   int threads_;
   std::unique_ptr<tbb::task_arena> arena_;
   std::unique_ptr<Connectivity> conn_;
   std::unique_ptr<PseudoGraph> graph_;
   std::vector<kernels::ResNorms> norms_;   // one slot per block
   kernels::ResNorms total_;
-  TimeTerm tt_;
+  flow::TimeTerm tt_;
   double t_ = 0, dt_prev_ = 0;
   long n_ = 0;
   MultiBlockTiming timing_;
   void exchange_all();
-  PseudoReport iterate(const PseudoControl& pc, const std::string& where,
-                       const std::function<bool(int, const PseudoReport&)>& on_iter = {}, double res0 = 0.0);
+  flow::PseudoReport iterate(const flow::PseudoControl& pc, const std::string& where,
+                       const std::function<bool(int, const flow::PseudoReport&)>& on_iter = {}, double res0 = 0.0);
 };
 
 }  // namespace flapsim::graph

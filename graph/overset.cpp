@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "common/error.hpp"
-#include "graph/locate.hpp"
+#include "flow/locate.hpp"
 #include "kernels/interp_K.hpp"
 
 namespace flapsim::graph {
@@ -64,14 +64,14 @@ double box_distance(const double* lo, const double* hi, const P3& p) {
 // ---------------------------------------------------------------------------------------------
 // DonorSearch
 
-P3 DonorSearch::to_block(const Block& b, const P3& p) {
+P3 DonorSearch::to_block(const flow::Block& b, const P3& p) {
   const auto& m = b.motion;
   P3 r{p[0] - m.X0[0], p[1] - m.X0[1], p[2] - m.X0[2]}, q;
   for (int c = 0; c < 3; ++c) q[c] = m.R[0][c] * r[0] + m.R[1][c] * r[1] + m.R[2][c] * r[2];
   return q;
 }
 
-DonorSearch::DonorSearch(const Block& b) {
+DonorSearch::DonorSearch(const flow::Block& b) {
   const Layout& L = b.L;
   const int n[3] = {L.ni, L.nj, L.nk};
   for (int d = 0; d < 3; ++d) ncell_[d] = b.periodic(d) ? n[d] : n[d] - 1;
@@ -157,7 +157,7 @@ DonorSearch::DonorSearch(const Block& b) {
     }
 }
 
-int DonorSearch::quality(const Block& b, int i, int j, int k) const {
+int DonorSearch::quality(const flow::Block& b, int i, int j, int k) const {
   if (b.iblank.empty()) return 0;
   const Layout& L = b.L;
   int q = 0;
@@ -179,10 +179,10 @@ bool DonorSearch::in_box(int i, int j, int k, const P3& pb) const {
   return true;
 }
 
-bool DonorSearch::try_cell(const Block& b, int i, int j, int k, const P3& pb, Donor& d) const {
+bool DonorSearch::try_cell(const flow::Block& b, int i, int j, int k, const P3& pb, Donor& d) const {
   if (!in_box(i, j, k, pb)) return false;   // cheap rejection before the Newton inversion
   double s[3];
-  if (!invert_trilinear(b.xb, b.L, i, j, k, pb, s, 1e-9)) return false;
+  if (!flow::invert_trilinear(b.xb, b.L, i, j, k, pb, s, 1e-9)) return false;
   d.found = true;
   d.i = i; d.j = j; d.k = k;
   for (int c = 0; c < 3; ++c) d.s[c] = s[c];
@@ -197,7 +197,7 @@ long DonorSearch::bin_of_point(const P3& pb) const {
   return bc[0] + long(nb_[0]) * (bc[1] + long(nb_[1]) * bc[2]);
 }
 
-void DonorSearch::scan_bin(const Block& b, int self, long bin, const P3& pb, Donor& best) const {
+void DonorSearch::scan_bin(const flow::Block& b, int self, long bin, const P3& pb, Donor& best) const {
   for (auto t = start_[std::size_t(bin)]; t < start_[std::size_t(bin + 1)]; ++t) {
     int i, j, k;
     cell_ijk(cells_[std::size_t(t)], i, j, k);
@@ -212,11 +212,11 @@ void DonorSearch::scan_bin(const Block& b, int self, long bin, const P3& pb, Don
 // holds the point, s clamped), outside (the point lies beyond a face of the block: the step
 // would leave it through a non-periodic face and no other step is left) or lost (no
 // converged Newton step, or no end within the step limit).
-DonorSearch::WalkEnd DonorSearch::walk(const Block& b, const P3& pb, int c[3], double s[3]) const {
+DonorSearch::WalkEnd DonorSearch::walk(const flow::Block& b, const P3& pb, int c[3], double s[3]) const {
   constexpr double tol = 1e-9;
   constexpr int max_steps = 12;
   for (int step = 0; step < max_steps; ++step) {
-    if (!TrilinearCell(b.xb, b.L, c[0], c[1], c[2]).solve(pb, s)) return WalkEnd::lost;
+    if (!flow::TrilinearCell(b.xb, b.L, c[0], c[1], c[2]).solve(pb, s)) return WalkEnd::lost;
     int next[3];
     bool in = true, moved = false;
     for (int d = 0; d < 3; ++d) {
@@ -239,7 +239,7 @@ DonorSearch::WalkEnd DonorSearch::walk(const Block& b, const P3& pb, int c[3], d
   return WalkEnd::lost;
 }
 
-Donor DonorSearch::find_in_bin(const Block& b, int self, const P3& p) const {
+Donor DonorSearch::find_in_bin(const flow::Block& b, int self, const P3& p) const {
   Donor best;
   if (cartesian_) return find(b, self, p, nullptr, false);
   const P3 pb = to_block(b, p);
@@ -249,7 +249,7 @@ Donor DonorSearch::find_in_bin(const Block& b, int self, const P3& p) const {
   return best;
 }
 
-Donor DonorSearch::find(const Block& b, int self, const P3& p, const Donor* hint, bool fallback, const Donor* bound,
+Donor DonorSearch::find(const flow::Block& b, int self, const P3& p, const Donor* hint, bool fallback, const Donor* bound,
                         Donor* located) const {
   const P3 pb = to_block(b, p);
   Donor best;
@@ -389,12 +389,12 @@ Donor DonorSearch::find(const Block& b, int self, const P3& p, const Donor* hint
       cell_ijk(cells_[std::size_t(t)], i, j, k);
       const auto& bx = box_[std::size_t(cells_[std::size_t(t)])];
       if (box_distance(&bx[0], &bx[3], pb) > cut || quality(b, i, j, k) == 3) continue;
-      CellHit h;
-      if (!invert_trilinear(b.xb, b.L, i, j, k, pb, h.s, 1e30)) continue;
+      flow::CellHit h;
+      if (!flow::invert_trilinear(b.xb, b.L, i, j, k, pb, h.s, 1e30)) continue;
       h.i = i; h.j = j; h.k = k;
       double dist = 0;
       for (int d = 0; d < 3; ++d) {
-        double x = interpolate(b.L, b.xb[d], h) - pb[d];
+        double x = flow::interpolate(b.L, b.xb[d], h) - pb[d];
         dist += x * x;
       }
       Donor d;
@@ -431,7 +431,7 @@ void DonorList::clear() {
   for (auto& a : w) a.clear();
 }
 
-void DonorList::add(long r, const Block& donor_block, const Donor& d) {
+void DonorList::add(long r, const flow::Block& donor_block, const Donor& d) {
   double wt[8];
   kernels::trilinear_weights(d.s, wt);
   recv.push_back(r);
@@ -439,10 +439,10 @@ void DonorList::add(long r, const Block& donor_block, const Donor& d) {
   for (int m = 0; m < 8; ++m) w[std::size_t(m)].push_back(wt[m]);
 }
 
-void gather(DonorList& l, const std::vector<Block>& blocks) {
+void gather(DonorList& l, const std::vector<flow::Block>& blocks) {
   const std::size_t n = l.size();
   if (n == 0) return;
-  const Block& D = blocks[std::size_t(l.donor)];
+  const flow::Block& D = blocks[std::size_t(l.donor)];
   for (auto& a : l.buf) a.resize(n);
   const double* src[4] = {D.q[0], D.q[1], D.q[2], D.q[3]};
   const double* w[8];
@@ -453,10 +453,10 @@ void gather(DonorList& l, const std::vector<Block>& blocks) {
   kernels::interp_trilinear(kernels::arch{}, src, corner, l.base.data(), w, out, n);
 }
 
-void scatter(const DonorList& l, std::vector<Block>& blocks) {
+void scatter(const DonorList& l, std::vector<flow::Block>& blocks) {
   const std::size_t n = l.size();
   if (n == 0) return;
-  Block& R = blocks[std::size_t(l.receiver)];
+  flow::Block& R = blocks[std::size_t(l.receiver)];
   for (int c = 0; c < 4; ++c) {
     double* q = R.q[c];
     const double* v = l.buf[std::size_t(c)].data();
@@ -467,17 +467,17 @@ void scatter(const DonorList& l, std::vector<Block>& blocks) {
 // ---------------------------------------------------------------------------------------------
 // Connectivity
 
-Connectivity::Connectivity(const std::vector<Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
+Connectivity::Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
                            std::vector<std::array<int, 2>> wall_k)
     : faces_(std::move(faces)), opt_(opt) {
   const int nb = int(blocks.size());
   faces_.resize(std::size_t(nb), OversetFaces{});
   for (const auto& b : blocks) search_.push_back(std::make_unique<DonorSearch>(b));
   for (int bi = 0; bi < nb; ++bi) {
-    const Block& b = blocks[std::size_t(bi)];
+    const flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     for (int f = 0; f < 6; ++f) {
-      if (b.bc[std::size_t(f)].type != Bc::wall) continue;
+      if (b.bc[std::size_t(f)].type != flow::Bc::wall) continue;
       const int d = f / 2, side = f % 2, a = (d + 1) % 3, c = (d + 2) % 3;
       Wall w;
       w.block = bi;
@@ -569,14 +569,14 @@ bool Connectivity::inside_body(const Wall& w, const P3& pb) const {
   return (pb[0] - x[0]) * n[0] + (pb[1] - x[1]) * n[1] + (pb[2] - x[2]) * n[2] < opt_.hole_margin;
 }
 
-void Connectivity::cut_holes(std::vector<Block>& blocks) {
+void Connectivity::cut_holes(std::vector<flow::Block>& blocks) {
   for (int bi = 0; bi < int(blocks.size()); ++bi) {
-    Block& b = blocks[std::size_t(bi)];
+    flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     b.iblank.assign(std::size_t(L.size), ib_field);
     for (const Wall& w : walls_) {
       if (w.block == bi) continue;
-      const Block& body = blocks[std::size_t(w.block)];
+      const flow::Block& body = blocks[std::size_t(w.block)];
       tbb::parallel_for(0, L.nk, [&](int k) {
         for (int j = 0; j < L.nj; ++j)
           for (int i = 0; i < L.ni; ++i) {
@@ -591,7 +591,7 @@ void Connectivity::cut_holes(std::vector<Block>& blocks) {
 
 // Receivers: non-hole nodes within `fringe_layers` index steps (in every direction, diagonals
 // included: the viscous cross terms) of a hole, and the outer layers of overset faces.
-static void mark_fringes(Block& b, const OversetFaces& faces, int layers) {
+static void mark_fringes(flow::Block& b, const OversetFaces& faces, int layers) {
   const Layout& L = b.L;
   const int n[3] = {L.ni, L.nj, L.nk};
   const long np = L.points();
@@ -631,7 +631,7 @@ static void mark_fringes(Block& b, const OversetFaces& faces, int layers) {
       }
 }
 
-Donor Connectivity::best_donor(const std::vector<Block>& blocks, int self, long o, const Donor* hints, int first, bool fallback,
+Donor Connectivity::best_donor(const std::vector<flow::Block>& blocks, int self, long o, const Donor* hints, int first, bool fallback,
                                Donor* located) const {
   const P3 p = node(blocks[std::size_t(self)].x, o);
   Donor best;
@@ -646,28 +646,28 @@ Donor Connectivity::best_donor(const std::vector<Block>& blocks, int self, long 
   return best;
 }
 
-bool Connectivity::sample(const std::vector<Block>& blocks, const P3& p, double q[4]) const {
+bool Connectivity::sample(const std::vector<flow::Block>& blocks, const P3& p, double q[4]) const {
   Donor best;
   for (int d = 0; d < int(blocks.size()); ++d) {
     Donor c = search_[std::size_t(d)]->find(blocks[std::size_t(d)], d, p, nullptr, false, &best);
     if (c.found && better(c, best)) best = c;
   }
   if (!best.found) return false;
-  const Block& D = blocks[std::size_t(best.block)];
-  CellHit h;
+  const flow::Block& D = blocks[std::size_t(best.block)];
+  flow::CellHit h;
   h.found = true; h.i = best.i; h.j = best.j; h.k = best.k;
   for (int c = 0; c < 3; ++c) h.s[c] = best.s[c];
-  for (int c = 0; c < 4; ++c) q[c] = interpolate(D.L, D.q[c], h);
+  for (int c = 0; c < 4; ++c) q[c] = flow::interpolate(D.L, D.q[c], h);
   return true;
 }
 
-void Connectivity::search_donors(std::vector<Block>& blocks) {
+void Connectivity::search_donors(std::vector<flow::Block>& blocks) {
   const int nb = int(blocks.size());
   stats_.orphans = stats_.chained = stats_.receivers = 0;
   stats_.orphan_notes.clear();
   for (auto& l : links_) l.clear();
   for (int bi = 0; bi < int(blocks.size()); ++bi) {
-    Block& b = blocks[std::size_t(bi)];
+    flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     std::vector<long> recv;
     for (int k = 0; k < L.nk; ++k)
@@ -722,13 +722,13 @@ void Connectivity::search_donors(std::vector<Block>& blocks) {
   }
 }
 
-void Connectivity::update(std::vector<Block>& blocks) {
+void Connectivity::update(std::vector<flow::Block>& blocks) {
   const int nb = int(blocks.size());
   for (int bi = 0; bi < nb; ++bi) prev_iblank_[std::size_t(bi)] = blocks[std::size_t(bi)].iblank;
   cut_holes(blocks);
   stats_.holes = 0;
   for (int bi = 0; bi < nb; ++bi) {
-    Block& b = blocks[std::size_t(bi)];
+    flow::Block& b = blocks[std::size_t(bi)];
     mark_fringes(b, faces_[std::size_t(bi)], opt_.fringe_layers);
     stats_.holes += long(std::count(b.iblank.begin(), b.iblank.end(), ib_hole));
   }
@@ -737,7 +737,7 @@ void Connectivity::update(std::vector<Block>& blocks) {
   // level interpolated from a donor (DESIGN.md "Lessons"): q, qn, qnm1.
   stats_.reentered = 0;
   for (int bi = 0; bi < nb; ++bi) {
-    Block& b = blocks[std::size_t(bi)];
+    flow::Block& b = blocks[std::size_t(bi)];
     const auto& prev = prev_iblank_[std::size_t(bi)];
     if (prev.empty()) continue;
     const Layout& L = b.L;
@@ -752,14 +752,14 @@ void Connectivity::update(std::vector<Block>& blocks) {
           if (!d.found)
             throw RunError("overset: block " + b.name + ", node (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
                            std::to_string(k) + ") left a hole but has no donor cell");
-          const Block& D = blocks[std::size_t(d.block)];
-          CellHit h;
+          const flow::Block& D = blocks[std::size_t(d.block)];
+          flow::CellHit h;
           h.found = true; h.i = d.i; h.j = d.j; h.k = d.k;
           for (int c = 0; c < 3; ++c) h.s[c] = d.s[c];
           for (int c = 0; c < 4; ++c) {
-            b.q[c][o] = interpolate(D.L, D.q[c], h);
-            b.qn[c][o] = interpolate(D.L, D.qn[c], h);
-            b.qnm1[c][o] = interpolate(D.L, D.qnm1[c], h);
+            b.q[c][o] = flow::interpolate(D.L, D.q[c], h);
+            b.qn[c][o] = flow::interpolate(D.L, D.qn[c], h);
+            b.qnm1[c][o] = flow::interpolate(D.L, D.qnm1[c], h);
           }
         }
   }

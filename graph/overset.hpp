@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "graph/block.hpp"
+#include "flow/block.hpp"
 
 namespace flapsim::graph {
 
@@ -39,20 +39,20 @@ struct Donor {
 // trilinear map (graph/locate.hpp), falling back to every cell of the point's bin.
 class DonorSearch {
  public:
-  explicit DonorSearch(const Block& b);
+  explicit DonorSearch(const flow::Block& b);
   bool cartesian() const { return cartesian_; }
   // Best donor cell in block b (index `self`) for earth-frame point p; hint: the cell this
   // block gave at the last update. With fallback, a point in no valid cell gets the nearest
   // candidate cell, clamped. bound: the best donor of the other blocks so far; when no cell
   // of this block can beat it (its bin holds no finer cell), nothing is searched. located:
   // where the walk ended (the next update's hint), untouched when there was no walk.
-  Donor find(const Block& b, int self, const std::array<double, 3>& p, const Donor* hint, bool fallback,
+  Donor find(const flow::Block& b, int self, const std::array<double, 3>& p, const Donor* hint, bool fallback,
              const Donor* bound = nullptr, Donor* located = nullptr) const;
   // The reference search: Newton in every cell of the point's bin whose bounding box holds
   // it (find() gives the same donor; the walk only saves the inversions).
-  Donor find_in_bin(const Block& b, int self, const std::array<double, 3>& p) const;
+  Donor find_in_bin(const flow::Block& b, int self, const std::array<double, 3>& p) const;
   // Block-frame coordinates of an earth-frame point: x̂ = Rᵀ(x − X0).
-  static std::array<double, 3> to_block(const Block& b, const std::array<double, 3>& p);
+  static std::array<double, 3> to_block(const flow::Block& b, const std::array<double, 3>& p);
 
  private:
   bool cartesian_ = false;
@@ -68,12 +68,12 @@ class DonorSearch {
   void cell_ijk(std::int32_t c, int& i, int& j, int& k) const {
     i = int(c % ncell_[0]); j = int((c / ncell_[0]) % ncell_[1]); k = int(c / (long(ncell_[0]) * ncell_[1]));
   }
-  int quality(const Block& b, int i, int j, int k) const;
+  int quality(const flow::Block& b, int i, int j, int k) const;
   bool in_box(int i, int j, int k, const std::array<double, 3>& pb) const;
-  bool try_cell(const Block& b, int i, int j, int k, const std::array<double, 3>& pb, Donor& d) const;
+  bool try_cell(const flow::Block& b, int i, int j, int k, const std::array<double, 3>& pb, Donor& d) const;
   long bin_of_point(const std::array<double, 3>& pb) const;
-  void scan_bin(const Block& b, int self, long bin, const std::array<double, 3>& pb, Donor& best) const;
-  WalkEnd walk(const Block& b, const std::array<double, 3>& pb, int c[3], double s[3]) const;
+  void scan_bin(const flow::Block& b, int self, long bin, const std::array<double, 3>& pb, Donor& best) const;
+  WalkEnd walk(const flow::Block& b, const std::array<double, 3>& pb, int c[3], double s[3]) const;
 };
 
 // One donor block -> one receiver block: everything the exchange needs, packed for the kernel.
@@ -85,14 +85,14 @@ struct DonorList {
   std::array<kernels::aligned_vector, 4> buf;    // interpolated p u v w, packed
   std::size_t size() const { return recv.size(); }
   void clear();
-  void add(long r, const Block& donor_block, const Donor& d);
+  void add(long r, const flow::Block& donor_block, const Donor& d);
 };
 
 // The exchange of one link in two halves: gather interpolates the donor's q into l.buf (the
 // SIMD kernel; reads only the donor), scatter writes l.buf into the receivers' q.
-void gather(DonorList& l, const std::vector<Block>& blocks);
-void scatter(const DonorList& l, std::vector<Block>& blocks);
-inline void exchange(DonorList& l, std::vector<Block>& blocks) { gather(l, blocks); scatter(l, blocks); }
+void gather(DonorList& l, const std::vector<flow::Block>& blocks);
+void scatter(const DonorList& l, std::vector<flow::Block>& blocks);
+inline void exchange(DonorList& l, std::vector<flow::Block>& blocks) { gather(l, blocks); scatter(l, blocks); }
 
 struct OversetOptions {
   double hole_margin = 0.0;   // blank points closer than this to a body wall (block-frame distance, c)
@@ -116,16 +116,16 @@ class Connectivity {
   // wall_k: per block, the k range [k0, k1] of the wall on a j or i wall face (wing grids:
   // past root and tip the j = 0 face is a sheet, not wall; meshgen::WallFace); empty or
   // k1 < k0: the whole face.
-  Connectivity(const std::vector<Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
+  Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
                std::vector<std::array<int, 2>> wall_k = {});
   // Hole cutting, fringes, donor search (warm-started), orphans; points that leave a hole get
   // q, qn and qnm1 interpolated from their donors. Sets Block::iblank. Throws RunError when
   // orphans exceed the threshold or a receiver finds no candidate donor at all.
-  void update(std::vector<Block>& blocks);
+  void update(std::vector<flow::Block>& blocks);
   // Hole cutting alone (for the benchmark): sets iblank to field/hole on every block.
-  void cut_holes(std::vector<Block>& blocks);
+  void cut_holes(std::vector<flow::Block>& blocks);
   // Donor search alone for the current receivers (for the benchmark).
-  void search_donors(std::vector<Block>& blocks);
+  void search_donors(std::vector<flow::Block>& blocks);
   std::vector<DonorList>& links() { return links_; }   // every ordered pair (donor, receiver)
   const ConnectivityStats& stats() const { return stats_; }
   // Receivers of block b (storage indices, ascending) and their donors from the last update.
@@ -134,7 +134,7 @@ class Connectivity {
   int link_index(int donor, int receiver) const;
   // p, u, v, w at an earth-frame point from the best donor cell of any block (probes);
   // false where no block has a valid cell there.
-  bool sample(const std::vector<Block>& blocks, const std::array<double, 3>& p, double q[4]) const;
+  bool sample(const std::vector<flow::Block>& blocks, const std::array<double, 3>& p, double q[4]) const;
 
  private:
   struct Wall {                                   // one wall face of a body block, block frame
@@ -158,7 +158,7 @@ class Connectivity {
   bool inside_body(const Wall& w, const std::array<double, 3>& pb) const;
   // Best donor over the other blocks, the block `first` tried first (its donor bounds the
   // search of the others); hints and located: one entry per block, or null.
-  Donor best_donor(const std::vector<Block>& blocks, int self, long o, const Donor* hints, int first, bool fallback,
+  Donor best_donor(const std::vector<flow::Block>& blocks, int self, long o, const Donor* hints, int first, bool fallback,
                    Donor* located) const;
 };
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "graph/block.hpp"
+#include "flow/block.hpp"
 #include "meshgen/boxes.hpp"
 
 namespace flapsim::graph {
@@ -29,37 +29,37 @@ inline kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, dou
   return g;
 }
 
-inline Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, double z1, bool wall = true,
+inline flow::Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, double z1, bool wall = true,
                             double ratio = 1.1, const std::string& file = "test") {
-  std::array<FaceBc, 6> bc;
-  bc[0].type = bc[1].type = Bc::periodic;
-  bc[2].type = wall ? Bc::wall : Bc::dirichlet;
-  bc[3].type = Bc::dirichlet;   // overset face: receivers
-  bc[4].type = bc[5].type = Bc::symmetry;
-  return make_block(cylinder_ogrid(ni, nj, nk, r0, r1, z0, z1, ratio), bc, file);
+  std::array<flow::FaceBc, 6> bc;
+  bc[0].type = bc[1].type = flow::Bc::periodic;
+  bc[2].type = wall ? flow::Bc::wall : flow::Bc::dirichlet;
+  bc[3].type = flow::Bc::dirichlet;   // overset face: receivers
+  bc[4].type = bc[5].type = flow::Bc::symmetry;
+  return flow::make_block(cylinder_ogrid(ni, nj, nk, r0, r1, z0, z1, ratio), bc, file);
 }
 
 // Spherical O-grid (meshgen::sphere: i azimuth about x, periodic; j radial, wall at j = 0; k
 // polar angle) with axis faces at the poles k = 0, nk − 1 and an overset (Dirichlet) outer face.
-inline Block sphere_block(const meshgen::SphereSpec& s, bool wall = true, const std::string& file = "test") {
-  std::array<FaceBc, 6> bc;
-  bc[0].type = bc[1].type = Bc::periodic;
-  bc[2].type = wall ? Bc::wall : Bc::dirichlet;
-  bc[3].type = Bc::dirichlet;   // overset face: receivers
-  bc[4].type = bc[5].type = Bc::axis;
-  return make_block(meshgen::sphere(s), bc, file);
+inline flow::Block sphere_block(const meshgen::SphereSpec& s, bool wall = true, const std::string& file = "test") {
+  std::array<flow::FaceBc, 6> bc;
+  bc[0].type = bc[1].type = flow::Bc::periodic;
+  bc[2].type = wall ? flow::Bc::wall : flow::Bc::dirichlet;
+  bc[3].type = flow::Bc::dirichlet;   // overset face: receivers
+  bc[4].type = bc[5].type = flow::Bc::axis;
+  return flow::make_block(meshgen::sphere(s), bc, file);
 }
 
-inline Block background_block(std::array<int, 3> n, std::array<double, 3> lo, std::array<double, 3> hi, double cluster,
+inline flow::Block background_block(std::array<int, 3> n, std::array<double, 3> lo, std::array<double, 3> hi, double cluster,
                                      bool symmetric_z, const std::string& file = "test") {
   meshgen::BoxSpec s;
   s.n = n;
   s.lo = lo;
   s.hi = hi;
   s.cluster = {cluster, cluster, 0.0};
-  std::array<FaceBc, 6> bc;   // Dirichlet: boundary nodes hold their values
-  if (symmetric_z) bc[4].type = bc[5].type = Bc::symmetry;
-  return make_block(meshgen::box(s, "background"), bc, file);
+  std::array<flow::FaceBc, 6> bc;   // Dirichlet: boundary nodes hold their values
+  if (symmetric_z) bc[4].type = bc[5].type = flow::Bc::symmetry;
+  return flow::make_block(meshgen::box(s, "background"), bc, file);
 }
 
 // Node coordinates on [lo, hi]: uniform spacing h over [core_lo, core_hi], then spacings

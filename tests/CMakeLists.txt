@@ -6,7 +6,7 @@
 #   anything else                 -> label unit     (CI)
 file(GLOB_RECURSE FLAPSIM_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(flapsim_tests ${FLAPSIM_TEST_SRC})
-target_link_libraries(flapsim_tests PRIVATE flapsim_graph flapsim_flight flapsim_meshgen
+target_link_libraries(flapsim_tests PRIVATE flapsim_coupling flapsim_run flapsim_graph flapsim_flow flapsim_flight flapsim_meshgen
   flapsim_kernels flapsim_common GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(flapsim_tests PRIVATE
   FLAPSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FLAPSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -8,14 +8,15 @@
 
 #include <gtest/gtest.h>
 
-#include "graph/flow_solver.hpp"
-#include "tests/graph/free_stream.hpp"
-#include "graph/locate.hpp"
+#include "flow/flow_solver.hpp"
+#include "tests/flow/free_stream.hpp"
+#include "flow/locate.hpp"
 #include "graph/overset.hpp"
 #include "graph/overset_grids.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
 
 TEST(AxisVerify, UniformFlowStaysUniformOnARotatingSphereOGridWithAxisFaces) {
   meshgen::SphereSpec ss;

@@ -10,11 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include "graph/loads.hpp"
+#include "flow/loads.hpp"
 #include "graph/overset_grids.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
 
 namespace {
 Block cylinder() { return cylinder_block(97, 41, 5, 0.5, 1.5, 0.0, 0.4, true); }

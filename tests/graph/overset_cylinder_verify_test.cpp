@@ -14,10 +14,12 @@
 #include <gtest/gtest.h>
 
 #include "common/json.hpp"
-#include "graph/overset_case.hpp"
+#include "run/overset_case.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
+using namespace flapsim::run;
 
 TEST(OversetVerify, CylinderRe20DragAndWakeMatchDennisChang) {
   Case c = Case::load(std::string(FLAPSIM_SOURCE_DIR) + "/cases/verify/cylinder-overset-re20.toml");

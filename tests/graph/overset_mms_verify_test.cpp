@@ -11,11 +11,12 @@
 
 #include "graph/multiblock.hpp"
 #include "meshgen/boxes.hpp"
-#include "tests/graph/manufactured_solution.hpp"
+#include "tests/flow/manufactured_solution.hpp"
 #include "graph/overset_grids.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
 
 namespace {
 using testing_mms::exact;

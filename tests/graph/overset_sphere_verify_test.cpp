@@ -25,11 +25,13 @@
 #include <gtest/gtest.h>
 
 #include "common/json.hpp"
-#include "graph/loads.hpp"
-#include "graph/overset_case.hpp"
+#include "flow/loads.hpp"
+#include "run/overset_case.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
+using namespace flapsim::run;
 
 namespace {
 std::string case_file(const std::string& name) { return std::string(FLAPSIM_SOURCE_DIR) + "/cases/verify/" + name + ".toml"; }

@@ -14,9 +14,9 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
-#include "graph/flow_solver.hpp"
-#include "graph/locate.hpp"
-#include "graph/multiblock_output.hpp"
+#include "flow/flow_solver.hpp"
+#include "flow/locate.hpp"
+#include "run/multiblock_output.hpp"
 #include "graph/overset.hpp"
 #include "graph/pseudo_graph.hpp"
 #include "meshgen/boxes.hpp"
@@ -24,6 +24,8 @@
 
 using namespace flapsim;
 using namespace flapsim::graph;
+using namespace flapsim::flow;
+using namespace flapsim::run;
 using P3 = std::array<double, 3>;
 
 namespace {

@@ -1,0 +1,305 @@
+#include "flow/block.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "common/error.hpp"
+#include "kernels/metrics_K.hpp"
+#include "kernels/motion_K.hpp"
+
+namespace flapsim::flow {
+
+using kernels::Layout;
+
+const char* bc_name(Bc b) {
+  switch (b) {
+    case Bc::wall: return "wall";
+    case Bc::farfield: return "farfield";
+    case Bc::symmetry: return "symmetry";
+    case Bc::periodic: return "periodic";
+    case Bc::dirichlet: return "dirichlet";
+    case Bc::axis: return "axis";
+  }
+  return "?";
+}
+
+static std::array<double, 3> cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+std::array<double, 3> RigidState::velocity(const std::array<double, 3>& x) const {
+  std::array<double, 3> r{x[0] - X0[0], x[1] - X0[1], x[2] - X0[2]};
+  auto w = cross(omega, r);
+  return {V0[0] + w[0], V0[1] + w[1], V0[2] + w[2]};
+}
+
+std::array<double, 3> RigidState::acceleration(const std::array<double, 3>& x) const {
+  std::array<double, 3> r{x[0] - X0[0], x[1] - X0[1], x[2] - X0[2]};
+  auto a = cross(omega_dot, r);
+  auto c = cross(omega, cross(omega, r));
+  return {A0[0] + a[0] + c[0], A0[1] + a[1] + c[1], A0[2] + a[2] + c[2]};
+}
+
+bool RigidState::moving() const {
+  for (int c = 0; c < 3; ++c)
+    if (V0[c] != 0 || A0[c] != 0 || omega[c] != 0 || omega_dot[c] != 0) return true;
+  return false;
+}
+
+// Ghost filling along one direction for every line of a box-shaped array (used for the
+// 3-ghost coordinate box and for the 2-ghost field layout alike).
+template <class At>
+static void for_lines(int dir, const int n[3], int g, At&& line) {
+  int a = (dir + 1) % 3, b = (dir + 2) % 3;
+  tbb::parallel_for(-g, n[b] + g, [&](int jb) {
+    for (int ja = -g; ja < n[a] + g; ++ja) line(a, ja, b, jb);
+  });
+}
+
+Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc, const std::string& file) {
+  Block b;
+  b.name = gp.name;
+  b.bc = bc;
+  int n[3] = {gp.ni, gp.nj, gp.nk};
+  int ng0[3] = {gp.ni, gp.nj, gp.nk};
+  for (int d = 0; d < 3; ++d) {
+    bool per_lo = bc[face_id(d, 0)].type == Bc::periodic, per_hi = bc[face_id(d, 1)].type == Bc::periodic;
+    if (per_lo != per_hi)
+      throw InputError(file, "bc", "periodic on both faces of a direction (block " + gp.name + ", direction " + std::to_string(d) + ")");
+    if (per_lo) {
+      if (n[d] < 2) throw InputError(file, "grid", "at least 2 points in a periodic direction (the last repeats the first)");
+      n[d] -= 1;
+      int idx0[3] = {0, 0, 0}, idx1[3] = {0, 0, 0};
+      idx1[d] = ng0[d] - 1;
+      auto p0 = gp.at(idx0[0], idx0[1], idx0[2]), p1 = gp.at(idx1[0], idx1[1], idx1[2]);
+      b.period[d] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    } else if (n[d] < 3) {
+      throw InputError(file, "grid", "at least 3 points in a non-periodic direction (block " + gp.name + ")");
+    }
+  }
+  // Axis faces: every line of the face along one tangential direction (the ring, periodic)
+  // collapses to a point; the ring direction is stored for the BC.
+  double ext = 0;
+  for (int c = 0; c < 3; ++c) {
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k < gp.nk; ++k)
+      for (int j = 0; j < gp.nj; ++j)
+        for (int i = 0; i < gp.ni; ++i) { lo = std::min(lo, gp.at(i, j, k)[c]); hi = std::max(hi, gp.at(i, j, k)[c]); }
+    ext = std::max(ext, hi - lo);
+  }
+  for (int f = 0; f < 6; ++f) {
+    if (bc[std::size_t(f)].type != Bc::axis) continue;
+    const int d = f / 2, edge = f % 2 == 0 ? 0 : ng0[d] - 1;
+    for (int a : {(d + 1) % 3, (d + 2) % 3}) {
+      const int t = 3 - d - a;
+      bool collapsed = true;
+      for (int jt = 0; jt < ng0[t] && collapsed; ++jt)
+        for (int ja = 1; ja < ng0[a] && collapsed; ++ja) {
+          int i0[3], i1[3];
+          i0[d] = i1[d] = edge; i0[t] = i1[t] = jt; i0[a] = 0; i1[a] = ja;
+          auto p0 = gp.at(i0[0], i0[1], i0[2]), p1 = gp.at(i1[0], i1[1], i1[2]);
+          double s = 0;
+          for (int c = 0; c < 3; ++c) s += (p1[c] - p0[c]) * (p1[c] - p0[c]);
+          collapsed = std::sqrt(s) <= 1e-10 * ext;
+        }
+      if (collapsed) { b.ring[std::size_t(f)] = a; break; }
+    }
+    if (b.ring[std::size_t(f)] < 0 || !(bc[std::size_t(face_id(b.ring[std::size_t(f)], 0))].type == Bc::periodic))
+      throw InputError(file, "bc", std::string("an axis face whose nodes collapse along a periodic direction (block ") + gp.name + ", face " +
+                                       std::to_string(f) + ")");
+  }
+  auto on_axis = [&](int i, int j, int k) {
+    const int idx[3] = {i, j, k};
+    for (int f = 0; f < 6; ++f)
+      if (b.ring[std::size_t(f)] >= 0 && idx[f / 2] == (f % 2 == 0 ? 0 : n[f / 2] - 1)) return f;
+    return -1;
+  };
+  b.L = Layout(n[0], n[1], n[2]);
+  // Coordinates on a box with three ghost layers (metrics need two derivative levels).
+  kernels::Box box{{n[0], n[1], n[2]}, 3};
+  std::array<std::vector<double>, 3> X;
+  for (auto& c : X) c.assign(std::size_t(box.size()), 0.0);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        auto p = gp.at(i, j, k);
+        for (int c = 0; c < 3; ++c) X[c][std::size_t(box.at(i, j, k))] = p[c];
+      }
+  const int G = 3;
+  for (int d = 0; d < 3; ++d) {
+    for_lines(d, n, G, [&](int a, int ja, int bb, int jb) {
+      auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return std::size_t(box.at(idx[0], idx[1], idx[2])); };
+      for (int side = 0; side < 2; ++side) {
+        Bc t = bc[face_id(d, side)].type;
+        int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
+        std::array<double, 3> nrm{0, 0, 0};
+        if (t == Bc::symmetry) {   // plane normal from the first grid line off the plane
+          double s = 0;
+          for (int c = 0; c < 3; ++c) { nrm[c] = X[c][at(edge - dirn)] - X[c][at(edge)]; s += nrm[c] * nrm[c]; }
+          for (auto& v : nrm) v /= std::sqrt(s);
+        }
+        for (int g = 1; g <= G; ++g) {
+          int m = edge + dirn * g;
+          for (int c = 0; c < 3; ++c) {
+            double v;
+            if (t == Bc::periodic) v = X[c][at(side == 0 ? m + n[d] : m - n[d])] + (side == 0 ? -1 : 1) * b.period[d][c];
+            else if (t == Bc::symmetry) {
+              double dd = 0;
+              for (int e = 0; e < 3; ++e) dd += (X[e][at(edge - dirn * g)] - X[e][at(edge)]) * nrm[e];
+              v = X[c][at(edge - dirn * g)] - 2 * dd * nrm[c];
+            } else v = 2 * X[c][at(m - dirn)] - X[c][at(m - 2 * dirn)];
+            X[c][at(m)] = v;
+          }
+        }
+      }
+    });
+  }
+  auto M = kernels::metrics_conservative(box, X);
+  kernels::Box mb{{n[0], n[1], n[2]}, 2};
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        double v = M.vol[std::size_t(mb.at(i, j, k))];
+        if (!(v > 0) && on_axis(i, j, k) < 0) {
+          std::ostringstream o;
+          o << "a positive Jacobian in every cell (block " << gp.name << ", node (" << i << ", " << j << ", " << k
+            << ") has 1/J = " << v << "; is the grid left-handed?)";
+          throw InputError(file, "grid", o.str());
+        }
+      }
+  const Layout& L = b.L;
+  b.xb = kernels::FieldSet(L, 3);
+  b.x = kernels::FieldSet(L, 3);
+  b.Sb = kernels::FieldSet(L, 9);
+  b.S = kernels::FieldSet(L, 12);
+  b.geo = kernels::FieldSet(L, 8);
+  for (int k = -2; k < n[2] + 2; ++k)
+    for (int j = -2; j < n[1] + 2; ++j)
+      for (int i = -2; i < n[0] + 2; ++i) {
+        long o = L.at(i, j, k);
+        for (int c = 0; c < 3; ++c) b.xb[c][o] = X[c][std::size_t(box.at(i, j, k))];
+        // metrics valid on [-1, n]; the outer ghost layer takes its neighbour's value
+        int ii = std::clamp(i, -1, n[0]), jj = std::clamp(j, -1, n[1]), kk = std::clamp(k, -1, n[2]);
+        std::size_t m = std::size_t(mb.at(ii, jj, kk));
+        for (int d = 0; d < 3; ++d)
+          for (int c = 0; c < 3; ++c) b.Sb[3 * d + c][o] = M.S[d][c][m];
+        double vol = M.vol[m];
+        b.geo[1][o] = vol;
+        b.geo[0][o] = vol != 0 ? 1.0 / vol : 0.0;
+      }
+  // Periodic directions: ghosts are exact copies of their partners (metrics and volume).
+  for (int d = 0; d < 3; ++d) {
+    if (!b.periodic(d)) continue;
+    for_lines(d, n, 2, [&](int a, int ja, int bb, int jb) {
+      auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return L.at(idx[0], idx[1], idx[2]); };
+      for (int g = 1; g <= 2; ++g) {
+        long lo = at(-g), lop = at(n[d] - g), hi = at(n[d] - 1 + g), hip = at(g - 1);
+        for (int c = 0; c < 9; ++c) { b.Sb[c][lo] = b.Sb[c][lop]; b.Sb[c][hi] = b.Sb[c][hip]; }
+        for (int c = 0; c < 2; ++c) { b.geo[c][lo] = b.geo[c][lop]; b.geo[c][hi] = b.geo[c][hip]; }
+      }
+    });
+  }
+  // Axis nodes (ghosts along the face included): the limits of the degenerate metrics. The area
+  // vectors of the face direction and of the other tangential one vanish (they contain the
+  // ring tangent r_ring = 0), so do 1/J and J·S·S (both go like the distance to the axis).
+  for (int k = -2; k < n[2] + 2; ++k)
+    for (int j = -2; j < n[1] + 2; ++j)
+      for (int i = -2; i < n[0] + 2; ++i) {
+        const int f = on_axis(i, j, k);
+        if (f < 0) continue;
+        const long o = L.at(i, j, k);
+        b.geo[0][o] = b.geo[1][o] = 0.0;
+        for (int d = 0; d < 3; ++d)
+          if (d != b.ring[std::size_t(f)])
+            for (int c = 0; c < 3; ++c) b.Sb[3 * d + c][o] = 0.0;
+      }
+  // a^{lm} = J Ŝ^l·Ŝ^m (rotation invariant, so computed once in the block frame)
+  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  for (long o = 0; o < L.size; ++o)
+    for (int p = 0; p < 6; ++p) {
+      int l = pairs[p][0], m = pairs[p][1];
+      double dot = 0;
+      for (int c = 0; c < 3; ++c) dot += b.Sb[3 * l + c][o] * b.Sb[3 * m + c][o];
+      b.geo[2 + p][o] = b.geo[0][o] * dot;
+    }
+  for (int d = 0; d < 3; ++d) {
+    auto dirichlet_like = [&](Bc t) { return t == Bc::wall || t == Bc::farfield || t == Bc::dirichlet || t == Bc::axis; };
+    b.lo[d] = dirichlet_like(bc[face_id(d, 0)].type) ? 1 : 0;
+    b.hi[d] = n[d] - (dirichlet_like(bc[face_id(d, 1)].type) ? 1 : 0);
+  }
+  bool closed = false, open = false;
+  for (auto& f : bc) {
+    closed = closed || f.type == Bc::wall;
+    open = open || f.type == Bc::farfield || f.type == Bc::dirichlet;
+  }
+  if (closed && !open)
+    b.pin = b.L.at((b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2);
+  for (auto* f : {&b.q, &b.qn, &b.qnm1, &b.res, &b.dq}) *f = kernels::FieldSet(L, 4);
+  b.r = kernels::FieldSet(L, 3);
+  apply_motion(b, RigidState{});
+  return b;
+}
+
+void apply_motion(Block& b, const RigidState& m) {
+  kernels::RigidTransform T;
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) T.R[a][c] = m.R[a][c];
+    T.X0[a] = m.X0[a];
+    T.V0[a] = m.V0[a];
+    T.omega[a] = m.omega[a];
+  }
+  const double* xb[3] = {b.xb[0], b.xb[1], b.xb[2]};
+  const double* Sb[9];
+  for (int c = 0; c < 9; ++c) Sb[c] = b.Sb[c];
+  double* x[3] = {b.x[0], b.x[1], b.x[2]};
+  double* S[12];
+  for (int c = 0; c < 12; ++c) S[c] = b.S[c];
+  const long plane = b.L.sk;   // one k-plane (with ghosts) per task
+  tbb::parallel_for(long(0), b.L.size / plane, [&](long kp) {
+    const long o = kp * plane;
+    const double* xbo[3] = {xb[0] + o, xb[1] + o, xb[2] + o};
+    const double* Sbo[9];
+    for (int c = 0; c < 9; ++c) Sbo[c] = Sb[c] + o;
+    double* xo[3] = {x[0] + o, x[1] + o, x[2] + o};
+    double* So[12];
+    for (int c = 0; c < 12; ++c) So[c] = S[c] + o;
+    kernels::rigid_motion(kernels::arch{}, xbo, Sbo, T, xo, So, std::size_t(plane));
+  });
+  b.motion = m;
+}
+
+void fill_ghosts(Block& b, kernels::FieldSet& f) {
+  const Layout& L = b.L;
+  int n[3] = {L.ni, L.nj, L.nk};
+  for (int d = 0; d < 3; ++d) {
+    for_lines(d, n, 2, [&](int a, int ja, int bb, int jb) {
+      auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return L.at(idx[0], idx[1], idx[2]); };
+      for (int side = 0; side < 2; ++side) {
+        Bc t = b.bc[face_id(d, side)].type;
+        int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
+        long oe = at(edge);
+        double nx = 0, ny = 0, nz = 0;
+        if (t == Bc::symmetry) {
+          nx = b.S[4 * d][oe]; ny = b.S[4 * d + 1][oe]; nz = b.S[4 * d + 2][oe];
+          double s = std::sqrt(nx * nx + ny * ny + nz * nz);
+          nx /= s; ny /= s; nz /= s;
+        }
+        for (int g = 1; g <= 2; ++g) {
+          long og = at(edge + dirn * g);
+          long src = t == Bc::periodic ? at(side == 0 ? n[d] - g : g - 1)
+                   : t == Bc::symmetry ? at(edge - dirn * g) : oe;
+          for (int c = 0; c < 4; ++c) f[c][og] = f[c][src];
+          if (t == Bc::symmetry) {
+            double un = f[1][og] * nx + f[2][og] * ny + f[3][og] * nz;
+            f[1][og] -= 2 * un * nx; f[2][og] -= 2 * un * ny; f[3][og] -= 2 * un * nz;
+          }
+        }
+      }
+    });
+  }
+}
+
+}  // namespace flapsim::flow

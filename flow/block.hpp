@@ -1,0 +1,92 @@
+#pragma once
+// One structured block of the flow solution: geometry in its own (body) frame, the rigid
+// motion that places it in the earth frame, the flow variables at the BDF2 time levels and the
+// pseudo-time work arrays. Kernels see it only through views (kernels/*_K.hpp).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "kernels/field.hpp"
+#include "kernels/flux_fds_K.hpp"
+#include "kernels/grid.hpp"
+#include "kernels/viscous_K.hpp"
+
+namespace flapsim::flow {
+
+// axis: a face whose nodes collapse onto a line (the pole of a spherical O-grid): not solved;
+// the BC sets each axis node to the mean of the ring of first interior nodes (docs/numerics.md, "Axis").
+enum class Bc { wall, farfield, symmetry, periodic, dirichlet, axis };
+const char* bc_name(Bc b);
+
+struct FaceBc {
+  Bc type = Bc::dirichlet;
+  std::array<double, 3> slip{0, 0, 0};   // wall: tangential velocity added to the grid motion (lid)
+};
+
+// Rigid motion at one instant: x = X0 + R x̂ (x̂ in the block frame), body angular velocity
+// Ω and Ω̇ in the earth frame (numerics.md §2.3, §9.1).
+struct RigidState {
+  std::array<double, 3> X0{0, 0, 0}, V0{0, 0, 0}, A0{0, 0, 0};
+  std::array<std::array<double, 3>, 3> R{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  std::array<double, 3> omega{0, 0, 0}, omega_dot{0, 0, 0};
+  std::array<double, 3> velocity(const std::array<double, 3>& x) const;      // V0 + Ω×(x−X0)
+  std::array<double, 3> acceleration(const std::array<double, 3>& x) const;  // A0 + Ω̇×r + Ω×(Ω×r)
+  bool moving() const;
+};
+
+// Index of a face: 2·direction + side (0 low, 1 high).
+inline int face_id(int dir, int side) { return 2 * dir + side; }
+
+struct Block {
+  std::string name;
+  kernels::Layout L;
+  std::array<FaceBc, 6> bc;
+  std::array<std::array<double, 3>, 3> period{};   // period vector of each periodic direction
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};        // solved nodes [lo, hi) per direction
+  std::array<int, 6> ring{-1, -1, -1, -1, -1, -1};  // axis face: the direction its nodes collapse along
+
+  kernels::FieldSet xb;    // block-frame coordinates x̂ (3)
+  kernels::FieldSet x;     // earth-frame coordinates (3)
+  kernels::FieldSet Sb;    // block-frame metrics Ŝ^d_c (9: index 3d+c)
+  kernels::FieldSet S;     // earth-frame metrics: 4 per direction (S_x, S_y, S_z, S_t)
+  kernels::FieldSet geo;   // 0: J, 1: 1/J, 2..7: a^{lm} = J S^l·S^m (a11 a22 a33 a12 a13 a23)
+  kernels::FieldSet q, qn, qnm1;    // p u v w at the iterate, tⁿ, tⁿ⁻¹
+  kernels::FieldSet res, dq, src;   // residual R*, pseudo-time correction, source (MMS)
+  kernels::FieldSet r;     // spectral radius per direction (LU-SGS diagonal)
+  bool has_source = false;
+  // A closed domain (walls, no far field, no Dirichlet face): the discrete continuity residuals
+  // need not sum to zero there (the upwind dissipation and node-centred central fluxes leave a
+  // small net boundary flux), so no steady state would exist and p would drift. The residual is
+  // projected onto the compatible space (R_p −= (1/J)·ΣR_p/Σ(1/J)) and the pressure level is
+  // held by a uniform shift that keeps p at node `pin` fixed. -1: open domain.
+  long pin = -1;
+  RigidState motion;       // at the current time level
+  // Overset mask per storage index (graph/overset.hpp): 1 field, 0 hole, -1 receiver. Only
+  // field nodes are solved: residual norms skip the others and LU-SGS keeps their dq = 0.
+  // Empty: every node is a field node (single-block runs).
+  std::vector<signed char> iblank;
+
+  kernels::Q4 qv(const kernels::FieldSet& f, long o = 0) const { return {f[0] + o, f[1] + o, f[2] + o, f[3] + o}; }
+  kernels::Q4w qw(kernels::FieldSet& f, long o = 0) { return {f[0] + o, f[1] + o, f[2] + o, f[3] + o}; }
+  kernels::Metric metric(int d, long o = 0) const { return {S[4 * d] + o, S[4 * d + 1] + o, S[4 * d + 2] + o, S[4 * d + 3] + o}; }
+  kernels::ViscCoef visc(long o = 0) const { return {{geo[2] + o, geo[3] + o, geo[4] + o, geo[5] + o, geo[6] + o, geo[7] + o}}; }
+  bool periodic(int d) const { return bc[face_id(d, 0)].type == Bc::periodic; }
+};
+
+// Builds a block from grid points (a periodic direction's grid repeats its first point as its
+// last: that duplicate is dropped and its offset becomes the period vector). Computes metrics
+// in the block frame; throws InputError naming `file` and the cell if 1/J <= 0 anywhere but on
+// an axis face. An axis face must collapse along a periodic tangential direction (the ring);
+// its nodes get the limits of the degenerate metrics: 1/J = J = 0, a^{lm} = 0 and S = 0 for
+// the face direction and the other tangential one (docs/numerics.md, "Axis").
+Block make_block(const kernels::GridPoints& g, const std::array<FaceBc, 6>& bc, const std::string& file);
+
+// Places the block at a rigid state: x = X0 + R x̂, S = R Ŝ, S_t = −w·S with the analytic grid
+// velocity w (numerics.md §2.3).
+void apply_motion(Block& b, const RigidState& m);
+
+// Fills ghost layers of a 4-variable field set: periodic copies, mirror images at symmetry
+// faces, zero-gradient copies elsewhere (never read by the flux: near-boundary faces clamp).
+void fill_ghosts(Block& b, kernels::FieldSet& f);
+
+}  // namespace flapsim::flow

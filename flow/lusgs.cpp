@@ -1,0 +1,178 @@
+// LU-SGS sweeps over a block (kernels/lusgs_K.hpp) on a fixed partition into chunks along the
+// outermost direction that has more than one solved node. Chunks sweep concurrently; the
+// coupling across a chunk interface is dropped from the left-hand side (block Jacobi), so the
+// result depends on the chunk count (a case parameter) and never on the thread count. With the
+// block split, solver.sweeps > 1 adds symmetric block Gauss–Seidel sweeps (docs/numerics.md).
+#include <algorithm>
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "flow/sweeps.hpp"
+#include "kernels/lusgs_K.hpp"
+
+namespace flapsim::flow {
+
+using namespace kernels;
+
+namespace {
+// Per-thread buffers: the accumulated neighbour terms and the recurrence coefficients of a
+// line, and (block split) D⁻¹ of every line of the chunk the thread sweeps — a chunk is swept
+// start to end by one task, so the buffer never mixes chunks.
+struct Line {
+  aligned_vector buf, dinv;
+  Q4w acc;
+  LineCoeffs c;
+  long ld = 0;
+  void ensure(long ld_, long lines_dinv) {
+    ld = ld_;
+    if (long(buf.size()) < 24 * ld) buf.assign(std::size_t(24 * ld), 0.0);
+    if (long(dinv.size()) < 16 * ld * lines_dinv) dinv.assign(std::size_t(16 * ld * lines_dinv), 0.0);
+    double* p = buf.data();
+    acc = {p, p + ld, p + 2 * ld, p + 3 * ld};
+    for (int e = 0; e < 16; ++e) c.m[e] = p + (4 + e) * ld;
+    for (int e = 0; e < 4; ++e) c.b[e] = p + (20 + e) * ld;
+  }
+  void dinv_line(long line, double* out[16]) {
+    for (int e = 0; e < 16; ++e) out[e] = dinv.data() + (16 * line + e) * ld;
+  }
+};
+}  // namespace
+
+void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
+  static tbb::enumerable_thread_specific<Line> tls;
+  const Layout& L = b.L;
+  const int split = (b.hi[2] - b.lo[2] >= 2) ? 2 : 1;    // chunked direction
+  const int slo = b.lo[split], shi = b.hi[split];
+  const int nch = std::max(1, std::min(prm.chunks, shi - slo));
+  const LusgsDiag diag0{{b.r[0], b.r[1], b.r[2]}, b.geo[1], 1.0 + 1.0 / prm.cfl, tt.b0};
+  const bool block = prm.implicit == Implicit::block_lusgs;
+  const std::size_t n = std::size_t(b.hi[0] - b.lo[0]);
+  // An inactive i direction needs no special case: r_0 = 0 there and the recurrence couples to
+  // the (zero) ghost Δq.
+  const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
+
+  tbb::parallel_for(0, nch, [&](int c) {
+    int c0 = slo + int(long(shi - slo) * c / nch), c1 = slo + int(long(shi - slo) * (c + 1) / nch);
+    int klo = split == 2 ? c0 : b.lo[2], khi = split == 2 ? c1 : b.hi[2];
+    int jlo = split == 1 ? c0 : b.lo[1], jhi = split == 1 ? c1 : b.hi[1];
+    Line& line = tls.local();
+    line.ensure(L.ld, block ? long(khi - klo) * (jhi - jlo) : 0);
+    Q4w acc = line.acc;
+    Q4 accr{acc.p, acc.u, acc.v, acc.w};
+    double* const A[4] = {acc.p, acc.u, acc.v, acc.w};
+    auto line_diag = [&](long o) {
+      LusgsDiag d = diag0;
+      for (auto& r : d.r) r += o;
+      d.vol += o;
+      return d;
+    };
+    // Overset: non-field nodes (holes, receivers) get dq = 0 after each line, so later lines
+    // and q += dq see no correction there (within a line the i-coupling sees their transient
+    // dq*, which changes only the LHS, i.e. convergence, never the converged answer).
+    auto unmask = [&](long o) {
+      if (b.iblank.empty()) return;
+      for (std::size_t i = 0; i < n; ++i)
+        if (b.iblank[std::size_t(o) + i] != 1)
+          for (int v = 0; v < 4; ++v) b.dq[v][o + long(i)] = 0.0;
+    };
+    // acc += w Â^sign Δq of the neighbour line at o_nb in direction d (the scalar split has w = 1)
+    auto neighbour = [&](double sign, double w, int d, long o_nb) {
+      if (block)
+        lusgs_block_neighbour(arch{}, sign, w, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), prm.beta, prm.entropy, acc, n);
+      else
+        lusgs_neighbour(arch{}, sign, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), prm.beta, acc, n);
+    };
+    // Block split: D⁻¹ of line (j, k) is computed in the first forward sweep, then reused.
+    auto coeffs = [&](int s, bool from_dq, bool first, int j, int k, long o) {
+      if (block) {
+        const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
+                           {double(act[0]), double(act[1]), double(act[2])}, b.geo[1] + o, 1.0 / prm.cfl, tt.b0};
+        double* dinv[16];
+        line.dinv_line(long(k - klo) * (jhi - jlo) + (j - jlo), dinv);
+        if (first) lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, prm.beta, prm.entropy, dinv, n);
+        lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, accr, b.qv(b.dq, o), prm.beta, prm.entropy, line.c, n);
+      } else {
+        lusgs_line_coeffs(arch{}, s, b.qv(b.q, o), b.metric(0, o), line_diag(o), accr, b.qv(b.dq, o), prm.beta, line.c, n);
+      }
+    };
+    auto minus_res = [&](long o) {
+      for (int v = 0; v < 4; ++v) {
+        const double* r = b.res[v] + o;
+        double* a = A[v];
+        for (std::size_t i = 0; i < n; ++i) a[i] = -r[i];
+      }
+    };
+    // The lower (+) or upper (−) j and k neighbours inside the chunk, weight w.
+    auto lines_jk = [&](double sign, double w, int j, int k, long o) {
+      if (sign > 0) {
+        if (act[1] && j > jlo) neighbour(+1.0, w, 1, o - L.ld);
+        if (act[2] && k > klo) neighbour(+1.0, w, 2, o - L.sk);
+      } else {
+        if (act[1] && j < jhi - 1) neighbour(-1.0, w, 1, o + L.ld);
+        if (act[2] && k < khi - 1) neighbour(-1.0, w, 2, o + L.sk);
+      }
+    };
+    const int sweeps = block ? prm.sweeps : 1;   // the scalar-split kernels have no GS form
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      const bool gs = sweep > 0;   // later sweeps: symmetric block Gauss–Seidel from the last Δq
+      // forward: (D + L) Δq* = −R*   [GS: − U Δq_old on the right]
+      for (int k = klo; k < khi; ++k)
+        for (int j = jlo; j < jhi; ++j) {
+          long o = L.at(b.lo[0], j, k);
+          minus_res(o);
+          lines_jk(+1.0, 1.0, j, k, o);
+          if (gs) {
+            lines_jk(-1.0, -1.0, j, k, o);
+            if (act[0]) neighbour(-1.0, -1.0, 0, o + 1);
+          }
+          coeffs(+1, false, sweep == 0, j, k, o);
+          lusgs_line_solve(+1, line.c, b.qw(b.dq, o), n);
+          unmask(o);
+        }
+      // backward: (D + U) Δq = D Δq*   [GS: D Δq = −R* + L Δq − U Δq]
+      for (int k = khi - 1; k >= klo; --k)
+        for (int j = jhi - 1; j >= jlo; --j) {
+          long o = L.at(b.lo[0], j, k);
+          if (gs) {
+            minus_res(o);
+            lines_jk(+1.0, 1.0, j, k, o);
+            if (act[0]) neighbour(+1.0, 1.0, 0, o - 1);
+            lines_jk(-1.0, -1.0, j, k, o);
+          } else {
+            for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, 0.0);
+            lines_jk(-1.0, 1.0, j, k, o);
+          }
+          coeffs(-1, !gs, false, j, k, o);
+          lusgs_line_solve(-1, line.c, b.qw(b.dq, o), n);
+          unmask(o);
+        }
+    }
+  });
+  // Closed domain: the pressure level stays where it was (a uniform shift is invisible to the
+  // momentum and continuity residuals).
+  if (b.pin >= 0) {
+    const double shift = b.dq[0][b.pin];
+    tbb::parallel_for(b.lo[2], b.hi[2], [&](int k) {
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) b.dq[0][L.at(i, j, k)] -= shift;
+    });
+  }
+  // q += Δq on the solved nodes (after the sweeps: the LHS Jacobians are all at q^m).
+  tbb::parallel_for(b.lo[2], b.hi[2], [&](int k) {
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      long o = L.at(b.lo[0], j, k);
+      for (int c = 0; c < 4; ++c) {
+        double* q = b.q[c] + o;
+        const double* d = b.dq[c] + o;
+        simd_for<arch>(n, [&](auto tag, std::size_t i) {
+          using V = decltype(tag);
+          v::store(q + i, v::load<V>(q + i) + v::load<V>(d + i));
+        });
+      }
+    }
+  });
+}
+
+}  // namespace flapsim::flow

@@ -1,0 +1,181 @@
+// R* = Σ_d δ_d(E − E_v) + (1/J) BDF(q) − source, and the spectral radii r_d (numerics.md §3-6).
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "flow/sweeps.hpp"
+#include "kernels/viscous_K.hpp"
+
+namespace flapsim::flow {
+
+using namespace kernels;
+
+bool direction_active(const Block& b, int d) { return !(b.L.n(d) == 1 && b.periodic(d)); }
+
+namespace {
+
+// Face rows: 8 arrays (ΔE⁺ p u v w, ΔE⁻ p u v w) of `len` doubles per slot.
+struct FaceRows {
+  aligned_vector buf;
+  long len = 0;
+  int slots = 0;
+  void ensure(long len_, int slots_) {
+    if (len_ * slots_ * 8 > long(buf.size())) buf.assign(std::size_t(len_ * slots_ * 8), 0.0);
+    len = len_; slots = slots_;
+  }
+  FaceDiff slot(int s) {
+    double* p = buf.data() + long(s) * 8 * len;
+    return {{p, p + len, p + 2 * len, p + 3 * len}, {p + 4 * len, p + 5 * len, p + 6 * len, p + 7 * len}};
+  }
+};
+
+// Faces f (between nodes f and f+1) that use only real data; others copy the nearest
+// real face (second order next to physical boundaries, numerics.md §4.3 option (a)).
+void face_range(const Block& b, int d, int& flo, int& fhi) {
+  const int n = b.L.n(d);
+  Bc lo = b.bc[face_id(d, 0)].type, hi = b.bc[face_id(d, 1)].type;
+  flo = lo == Bc::periodic ? -2 : lo == Bc::symmetry ? -1 : 0;
+  fhi = hi == Bc::periodic ? n : hi == Bc::symmetry ? n - 1 : n - 2;
+}
+
+FdsParams fds_params(const FlowParams& p) { return {p.beta, p.kappa, p.entropy}; }
+
+}  // namespace
+
+template <class Arch>
+static void pass_i(Block& b, const FlowParams& prm, tbb::enumerable_thread_specific<FaceRows>& tls) {
+  const Layout& L = b.L;
+  int flo, fhi;
+  face_range(b, 0, flo, fhi);
+  const FdsParams fp = fds_params(prm);
+  tbb::parallel_for(0, L.nj * L.nk, [&](int line) {
+    int j = line % L.nj, k = line / L.nj;
+    FaceRows& fr = tls.local();
+    fr.ensure(L.ld + 8, 1);
+    FaceDiff F = fr.slot(0);                      // slot index of face f is f + 2
+    long o = L.at(0, j, k);
+    Q4 q = b.qv(b.q, o);
+    Metric m = b.metric(0, o);
+    flux_fds_face(Arch{}, q.shift(flo), q.shift(flo + 1), m.shift(flo), m.shift(flo + 1),
+                  F.shift(flo + 2), std::size_t(fhi - flo + 1), fp);
+    for (int f = -2; f <= L.ni; ++f) {
+      int src = std::clamp(f, flo, fhi);
+      if (src == f) continue;
+      for (double* const* a : {&F.plus.p, &F.plus.u, &F.plus.v, &F.plus.w, &F.minus.p, &F.minus.u, &F.minus.v, &F.minus.w})
+        (*a)[f + 2] = (*a)[src + 2];
+    }
+    flux_fds_node(Arch{}, q, m, 1, F, F.shift(1), F.shift(2), F.shift(3), b.qw(b.res, o), std::size_t(L.ni), fp);
+  });
+}
+
+// Direction d = 1 or 2: rows along i, a ring of four face rows along d.
+template <class Arch>
+static void pass_jk(Block& b, int d, const FlowParams& prm, tbb::enumerable_thread_specific<FaceRows>& tls) {
+  const Layout& L = b.L;
+  const int n = L.n(d), other = d == 1 ? L.nk : L.nj;
+  const long s = L.stride(d);
+  int flo, fhi;
+  face_range(b, d, flo, fhi);
+  const FdsParams fp = fds_params(prm);
+  tbb::parallel_for(0, other, [&](int t) {
+    FaceRows& fr = tls.local();
+    fr.ensure(L.ld, 4);
+    auto row = [&](int m) { return d == 1 ? L.at(0, m, t) : L.at(0, t, m); };
+    auto slot = [&](int f) { return fr.slot((f + 8) & 3); };
+    auto face = [&](int f) {
+      long o = row(std::clamp(f, flo, fhi));
+      Q4 q = b.qv(b.q, o);
+      Metric m = b.metric(d, o);
+      flux_fds_face(Arch{}, q, q.shift(s), m, m.shift(s), slot(f), std::size_t(L.ni), fp);
+    };
+    face(-2); face(-1); face(0);
+    for (int m = 0; m < n; ++m) {
+      face(m + 1);
+      long o = row(m);
+      flux_fds_node(Arch{}, b.qv(b.q, o), b.metric(d, o), s, slot(m - 2), slot(m - 1), slot(m), slot(m + 1),
+                    b.qw(b.res, o), std::size_t(L.ni), fp);
+    }
+  });
+}
+
+template <class Arch>
+ResNorms residual(Block& b, const FlowParams& prm, const TimeTerm& tt) {
+  static tbb::enumerable_thread_specific<FaceRows> tls;   // scratch, allocated once per thread
+  const Layout& L = b.L;
+  tbb::parallel_for(0, L.nk, [&](int k) {   // only node rows are ever read
+    for (int j = 0; j < L.nj; ++j)
+      for (int c = 0; c < 4; ++c) std::fill(b.res[c] + L.at(0, j, k), b.res[c] + L.at(0, j, k) + L.ni, 0.0);
+  });
+  if (direction_active(b, 0)) pass_i<Arch>(b, prm, tls);
+  if (direction_active(b, 1)) pass_jk<Arch>(b, 1, prm, tls);
+  if (direction_active(b, 2)) pass_jk<Arch>(b, 2, prm, tls);
+  // Viscous, physical-time and source terms, spectral radii, norms: one pass over planes.
+  std::vector<ResNorms> slots(std::size_t(L.nk));
+  std::vector<std::array<double, 2>> defect(std::size_t(L.nk), {0.0, 0.0});   // Σ R_p, Σ 1/J
+  const long strides[3] = {1, L.ld, L.sk};
+  const double inv_re = 1.0 / prm.re;
+  const bool unsteady = tt.b0 != 0.0;
+  const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
+  tbb::parallel_for(0, L.nk, [&](int k) {
+    ResNorms acc;
+    for (int j = 0; j < L.nj; ++j) {
+      long o = L.at(0, j, k);
+      const std::size_t n = std::size_t(L.ni);
+      Q4w res = b.qw(b.res, o);
+      viscous_node(Arch{}, b.qv(b.q, o), b.visc(o), strides, act, res, n, inv_re);
+      if (unsteady) bdf_node(Arch{}, b.qv(b.q, o), b.qv(b.qn, o), b.qv(b.qnm1, o), b.geo[1] + o, tt.b0, tt.b1, tt.b2, res, n);
+      if (b.has_source)
+        for (int c = 0; c < 4; ++c) {
+          double* r = b.res[c] + o;
+          const double* sc = b.src[c] + o;
+          simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+            using V = decltype(tag);
+            v::store(r + i, v::load<V>(r + i) - v::load<V>(sc + i));
+          });
+        }
+      for (int d = 0; d < 3; ++d) {
+        if (direction_active(b, d)) spectral_node(Arch{}, b.qv(b.q, o), b.metric(d, o), b.geo[0] + o, prm.beta, inv_re, b.r[d] + o, n);
+        else std::fill(b.r[d] + o, b.r[d] + o + L.ni, 0.0);
+      }
+      if (j >= b.lo[1] && j < b.hi[1] && k >= b.lo[2] && k < b.hi[2]) {
+        long os = o + b.lo[0];
+        if (!b.iblank.empty())   // overset: holes and receivers are not solved (graph/overset.hpp)
+          for (int i = b.lo[0]; i < b.hi[0]; ++i)
+            if (b.iblank[std::size_t(o + i)] != 1)
+              for (int c = 0; c < 4; ++c) b.res[c][o + i] = 0.0;
+        if (b.pin >= 0)
+          for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+            defect[std::size_t(k)][0] += b.res[0][o + i];
+            defect[std::size_t(k)][1] += b.geo[1][o + i];
+          }
+        else acc.add(residual_norms(Arch{}, b.qv(b.res, os), b.geo[0] + os, std::size_t(b.hi[0] - b.lo[0])));
+      }
+    }
+    slots[std::size_t(k)] = acc;
+  });
+  if (b.pin >= 0) {   // closed domain: project R_p, then the norms (fixed-order sums)
+    double sr = 0, sv = 0;
+    for (auto& d : defect) { sr += d[0]; sv += d[1]; }
+    const double shift = sr / sv;
+    tbb::parallel_for(b.lo[2], b.hi[2], [&](int k) {
+      ResNorms acc;
+      for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+        long os = L.at(b.lo[0], j, k);
+        for (int i = 0; i < b.hi[0] - b.lo[0]; ++i) b.res[0][os + i] -= shift * b.geo[1][os + i];
+        acc.add(residual_norms(Arch{}, b.qv(b.res, os), b.geo[0] + os, std::size_t(b.hi[0] - b.lo[0])));
+      }
+      slots[std::size_t(k)] = acc;
+    });
+  }
+  ResNorms total;
+  for (auto& s : slots) total.add(s);
+  return total;
+}
+
+template ResNorms residual<kernels::arch>(Block&, const FlowParams&, const TimeTerm&);
+template ResNorms residual<kernels::scalar>(Block&, const FlowParams&, const TimeTerm&);
+
+}  // namespace flapsim::flow

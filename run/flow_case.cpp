@@ -1,0 +1,115 @@
+#include "run/flow_case.hpp"
+
+#include <cmath>
+
+#include "meshgen/boxes.hpp"
+
+namespace flapsim::run {
+
+bool is_flow_case(const Case& c) { return c.root().is_table("flow"); }
+
+std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def) {
+  auto v = s.get(key, std::vector<long>{def[0], def[1], def[2]});
+  if (v.size() != 3) s.fail(key, "an array of 3 integers", std::to_string(v.size()) + " values");
+  for (long x : v)
+    if (x <= 0) s.fail(key, "3 positive integers", std::to_string(x));
+  return {int(v[0]), int(v[1]), int(v[2])};
+}
+
+static flow::FaceBc read_face(const Section& bc, const char* key) {
+  flow::FaceBc f;
+  std::string type;
+  if (bc.is_table(key)) {
+    Section t = bc.sub(key);
+    type = t.choice("type", "wall", {"wall", "farfield", "symmetry", "periodic", "dirichlet"});
+    f.slip = t.get("velocity", std::array<double, 3>{0, 0, 0});
+  } else {
+    type = bc.choice(key, "wall", {"wall", "farfield", "symmetry", "periodic", "dirichlet"});
+  }
+  f.type = type == "wall" ? flow::Bc::wall : type == "farfield" ? flow::Bc::farfield : type == "symmetry" ? flow::Bc::symmetry
+         : type == "periodic" ? flow::Bc::periodic : flow::Bc::dirichlet;
+  return f;
+}
+
+meshgen::BoxSpec read_box_spec(const Section& g, std::array<int, 3> default_points) {
+  meshgen::BoxSpec bs;
+  bs.n = read_positive3(g, "points", default_points);
+  bs.lo = g.get("lo", bs.lo);
+  bs.hi = g.get("hi", bs.hi);
+  for (int d = 0; d < 3; ++d)
+    if (!(bs.hi[d] > bs.lo[d])) g.fail("hi", "hi > lo in every direction", "hi[" + std::to_string(d) + "] <= lo[" + std::to_string(d) + "]");
+  bs.cluster = g.get("cluster", bs.cluster);
+  bs.wave = g.get("wave", 0.0);
+  if (std::fabs(bs.wave) > 0.12) g.fail("wave", "|wave| <= 0.12 (larger folds the grid)", std::to_string(bs.wave));
+  return bs;
+}
+
+FlowControls read_flow_controls(const Section& root) {
+  FlowControls c;
+  Section fl = root.sub("flow");
+  c.prm.re = fl.positive("re", 100.0);
+  c.prm.beta = fl.positive("beta", 10.0);
+  c.prm.kappa = fl.get("kappa", 1.0 / 3.0);
+  if (c.prm.kappa < -1 || c.prm.kappa > 1) fl.fail("kappa", "a number in [-1, 1] (1/3: third order)", std::to_string(c.prm.kappa));
+  c.prm.entropy = fl.get("entropy_fix", 0.0);
+
+  Section in = root.sub("initial");
+  c.p0 = in.get("pressure", 0.0);
+  c.u0 = in.get("velocity", c.u0);
+  Section fs = root.sub("freestream");
+  c.far.p = fs.get("pressure", 0.0);
+  c.far.u = fs.get("velocity", c.far.u);
+
+  Section tm = root.sub("time");
+  c.steady = tm.choice("mode", "steady", {"steady", "unsteady"}) == "steady";
+  c.dt = tm.positive("dt", 0.01);
+  c.steps = tm.get("steps", 100L);
+  if (!c.steady && c.steps <= 0) tm.fail("steps", "a positive number of steps for an unsteady case", std::to_string(c.steps));
+
+  Section so = root.sub("solver");
+  c.prm.cfl = so.positive("cfl", 100.0);
+  c.prm.chunks = so.positive("chunks", 2);
+  c.prm.implicit = so.choice("implicit", "block-lu-sgs", {"block-lu-sgs", "lu-sgs"}) == "lu-sgs" ? flow::Implicit::lusgs : flow::Implicit::block_lusgs;
+  c.prm.sweeps = so.positive("sweeps", 1);
+  if (c.prm.sweeps > 1 && c.prm.implicit == flow::Implicit::lusgs)
+    so.fail("sweeps", "1 with implicit = \"lu-sgs\" (more sweeps need the block split)", std::to_string(c.prm.sweeps));
+  c.pc.max_iterations = so.positive("max_iterations", c.steady ? 20000 : 50);
+  c.pc.min_iterations = so.positive("min_iterations", 1);
+  c.pc.tolerance = so.positive("tolerance", c.steady ? 1e-6 : 1e-3);
+  c.pc.tol_div = so.positive("divergence", c.steady ? 1e-5 : 1e-3);
+
+  return c;
+}
+
+FlowCase read_flow_case(Case& c) {
+  FlowCase fc;
+  Section root = c.root();
+  fc.file = c.file();
+  fc.name = c.name();
+
+  Section g = root.sub("grid");
+  std::string type = g.choice("type", "box", {"box"});
+  fc.grid = meshgen::box(read_box_spec(g, {33, 33, 2}), fc.name);
+
+  Section bc = root.sub("bc");
+  const char* faces[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
+  for (int f = 0; f < 6; ++f) fc.bc[std::size_t(f)] = read_face(bc, faces[f]);
+
+  static_cast<FlowControls&>(fc) = read_flow_controls(root);
+  Section mo = root.sub("motion");
+  fc.motion.velocity = mo.get("velocity", fc.motion.velocity);
+  fc.motion.omega = mo.get("omega", fc.motion.omega);
+  fc.motion.center = mo.get("center", fc.motion.center);
+
+  Section out = root.sub("output");
+  fc.fields_every = out.get("fields_every", 0L);
+  fc.checkpoint_every = out.get("checkpoint_every", fc.steady ? 2000L : 50L);
+  if (fc.fields_every < 0) out.fail("fields_every", "0 (end only) or a positive count", std::to_string(fc.fields_every));
+  if (fc.checkpoint_every < 0) out.fail("checkpoint_every", "0 (end only) or a positive count", std::to_string(fc.checkpoint_every));
+
+  fc.probes = read_probes(root);
+  c.check_all_used();
+  return fc;
+}
+
+}  // namespace flapsim::run

@@ -1,0 +1,49 @@
+#pragma once
+// A flow case read from its TOML file (docs/cases.md lists every key and its default).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/case.hpp"
+#include "flow/flow_solver.hpp"
+#include "run/output.hpp"
+#include "kernels/grid.hpp"
+#include "meshgen/boxes.hpp"
+
+namespace flapsim::run {
+
+// The keys every flow run reads, single- or multi-block: [flow], [initial], [freestream],
+// [time] mode/dt/steps and [solver].
+struct FlowControls {
+  flow::FlowParams prm;
+  flow::FarState far;
+  double p0 = 0;                        // initial state
+  std::array<double, 3> u0{0, 0, 0};
+  bool steady = true;
+  double dt = 0.01;
+  long steps = 0;
+  flow::PseudoControl pc;
+};
+FlowControls read_flow_controls(const Section& root);
+
+struct FlowCase : FlowControls {
+  std::string name, file;
+  kernels::GridPoints grid;
+  std::array<flow::FaceBc, 6> bc;
+  flow::PrescribedMotion motion;
+  long fields_every = 0;        // 0: fields at the end only
+  long checkpoint_every = 0;    // iterations (steady) or steps; 0: at the end only
+  std::vector<LineProbe> probes;
+};
+
+// Shared case readers: 3 positive integers; the keys of a verification box (points, lo, hi,
+// cluster, wave) of the table `s`.
+std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def);
+meshgen::BoxSpec read_box_spec(const Section& s, std::array<int, 3> default_points);
+
+// True if the case is a flow case (it has a [flow] table).
+bool is_flow_case(const Case& c);
+// Reads and checks every key; throws InputError (file, key, expected) on bad input.
+FlowCase read_flow_case(Case& c);
+
+}  // namespace flapsim::run

@@ -1,0 +1,341 @@
+#include "run/output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/json.hpp"
+#include "flow/locate.hpp"
+
+namespace flapsim::run {
+
+std::vector<VtkField> flow_fields(const flow::Block& b) {
+  const auto& L = b.L;
+  const std::size_t np = std::size_t(L.points());
+  VtkField p{"p", 1, {}}, vel{"velocity", 3, {}}, vort{"vorticity", 3, {}}, Q{"Q", 1, {}};
+  p.data.reserve(np); vel.data.reserve(3 * np); vort.data.reserve(3 * np); Q.data.reserve(np);
+  int n[3] = {L.ni, L.nj, L.nk};
+  for (int k = 0; k < L.nk; ++k)
+    for (int j = 0; j < L.nj; ++j)
+      for (int i = 0; i < L.ni; ++i) {
+        long o = L.at(i, j, k);
+        int idx[3] = {i, j, k};
+        p.data.push_back(b.q[0][o]);
+        for (int c = 0; c < 3; ++c) vel.data.push_back(b.q[1 + c][o]);
+        double du[3][3] = {{0}};   // du[c][l] = ∂u_c/∂ξ^l
+        for (int l = 0; l < 3; ++l) {
+          long s = L.stride(l);
+          bool lo = idx[l] > 0 || b.periodic(l), hi = idx[l] < n[l] - 1 || b.periodic(l);
+          for (int c = 0; c < 3; ++c) {
+            const double* f = b.q[1 + c];
+            du[c][l] = n[l] == 1 ? 0.0 : (lo && hi) ? 0.5 * (f[o + s] - f[o - s]) : lo ? f[o] - f[o - s] : f[o + s] - f[o];
+          }
+        }
+        double g[3][3];   // g[c][x] = ∂u_c/∂x_x
+        for (int c = 0; c < 3; ++c)
+          for (int x = 0; x < 3; ++x) {
+            double s = 0;
+            for (int l = 0; l < 3; ++l) s += b.S[4 * l + x][o] * du[c][l];
+            g[c][x] = b.geo[0][o] * s;
+          }
+        vort.data.push_back(g[2][1] - g[1][2]);
+        vort.data.push_back(g[0][2] - g[2][0]);
+        vort.data.push_back(g[1][0] - g[0][1]);
+        double ss = 0, oo = 0;
+        for (int a = 0; a < 3; ++a)
+          for (int c = 0; c < 3; ++c) {
+            double sym = 0.5 * (g[a][c] + g[c][a]), asym = 0.5 * (g[a][c] - g[c][a]);
+            ss += sym * sym; oo += asym * asym;
+          }
+        Q.data.push_back(0.5 * (oo - ss));
+      }
+  return {p, vel, vort, Q};
+}
+
+void write_block_vts(const std::filesystem::path& path, const flow::Block& b) {
+  const auto& L = b.L;
+  std::vector<double> x, y, z;
+  for (int k = 0; k < L.nk; ++k)
+    for (int j = 0; j < L.nj; ++j)
+      for (int i = 0; i < L.ni; ++i) {
+        long o = L.at(i, j, k);
+        x.push_back(b.x[0][o]); y.push_back(b.x[1][o]); z.push_back(b.x[2][o]);
+      }
+  write_vts(path, {L.ni, L.nj, L.nk}, x, y, z, flow_fields(b));
+}
+
+std::vector<ProbeSample> sample_line(const flow::Block& b, const std::array<double, 3>& from,
+                                     const std::array<double, 3>& to, int points) {
+  std::vector<ProbeSample> out;
+  for (int m = 0; m < points; ++m) {
+    double s = points > 1 ? double(m) / (points - 1) : 0.0;
+    ProbeSample ps;
+    for (int c = 0; c < 3; ++c) ps.x[c] = from[c] + s * (to[c] - from[c]);
+    flow::CellHit h = flow::locate(b, ps.x);
+    ps.found = h.found;
+    for (int c = 0; c < 4; ++c) ps.q[c] = h.found ? flow::interpolate(b.L, b.q[c], h) : std::nan("");
+    out.push_back(ps);
+  }
+  return out;
+}
+
+void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s) {
+  CsvWriter w(path, {{"x", "c"}, {"y", "c"}, {"z", "c"}, {"p", "rho U^2"}, {"u", "U"}, {"v", "U"}, {"w", "U"}});
+  for (const auto& p : s)
+    if (p.found) w.row({p.x[0], p.x[1], p.x[2], p.q[0], p.q[1], p.q[2], p.q[3]});
+}
+
+std::vector<LineProbe> read_probes(const Section& root) {
+  std::vector<LineProbe> out;
+  for (Section p : root.array("probe")) {
+    LineProbe lp;
+    lp.name = p.require_string("name");
+    if (lp.name.empty() || lp.name.find('/') != std::string::npos) p.fail("name", "a non-empty file name without '/'", lp.name);
+    p.choice("type", "line", {"line"});
+    lp.from = p.get("from", lp.from);
+    lp.to = p.get("to", lp.to);
+    lp.points = p.positive("points", 101);
+    if (lp.points < 2) p.fail("points", "at least 2 points on a line probe", std::to_string(lp.points));
+    out.push_back(lp);
+  }
+  return out;
+}
+
+Json write_probes(const std::filesystem::path& out, const std::vector<LineProbe>& probes, const LineSampler& sample, Json& results) {
+  Json files = Json(Json::Array{});
+  for (const auto& p : probes) {
+    const auto line = sample(p);
+    write_line_probe(out / "probes" / (p.name + ".csv"), line);
+    files.push_back("probes/" + p.name + ".csv");
+    Json& e = results["probes"][p.name];
+    const char* var[4] = {"p", "u", "v", "w"};
+    for (int c = 0; c < 4; ++c) {
+      double lo = 1e300, hi = -1e300;
+      for (const auto& q : line)
+        if (q.found) { lo = std::min(lo, q.q[c]); hi = std::max(hi, q.q[c]); }
+      if (hi < lo) continue;
+      e[std::string(var[c]) + "_min"] = lo;
+      e[std::string(var[c]) + "_max"] = hi;
+    }
+  }
+  return files;
+}
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char kMagic1[8] = {'F', 'L', 'A', 'P', 'C', 'K', 'P', '1'};   // single block, q and qn
+const char kMagic2[8] = {'F', 'L', 'A', 'P', 'C', 'K', 'P', '2'};   // any blocks, run state
+const char kEnd2[8] = {'F', 'L', 'A', 'P', 'E', 'N', 'D', '2'};
+
+struct Writer {
+  AtomicFile& f;
+  void i64(long v) { f.write_pod(std::int64_t(v)); }
+  void f64(double v) { f.write_pod(v); }
+  void str(const std::string& s) { i64(long(s.size())); f.write(s.data(), s.size()); }
+};
+
+// Reads the checkpoint's bytes; anything short of what the header promises is a foreign or
+// truncated file.
+struct Reader {
+  const std::string& data;
+  std::string file;
+  std::size_t at = 0;
+  [[noreturn]] void bad(const std::string& what) const {
+    throw InputError(file, "", "a checkpoint written by flapsim", what);
+  }
+  const char* take(std::size_t n) {
+    if (data.size() - at < n) bad("a truncated file (" + std::to_string(data.size()) + " bytes)");
+    const char* p = data.data() + at;
+    at += n;
+    return p;
+  }
+  template <class T> T pod() { T v; std::memcpy(&v, take(sizeof v), sizeof v); return v; }
+  long i64() { return long(pod<std::int64_t>()); }
+  double f64() { return pod<double>(); }
+  long count(std::size_t item_bytes) {
+    long n = i64();
+    if (n < 0 || std::size_t(n) > (data.size() - at) / std::max<std::size_t>(1, item_bytes)) bad("a corrupt count " + std::to_string(n));
+    return n;
+  }
+  std::string str() { long n = count(1); return std::string(take(std::size_t(n)), std::size_t(n)); }
+};
+
+std::string dims_text(const std::array<int, 3>& d) {
+  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+}
+
+void write_levels(AtomicFile& f, const flow::Block& b) {
+  const auto& L = b.L;
+  for (const kernels::FieldSet* fs : {&b.q, &b.qn})
+    for (int c = 0; c < 4; ++c)
+      for (int k = 0; k < L.nk; ++k)
+        for (int j = 0; j < L.nj; ++j) f.write((*fs)[c] + L.at(0, j, k), sizeof(double) * std::size_t(L.ni));
+}
+
+std::vector<double> read_levels(Reader& r, const std::array<int, 3>& d) {
+  std::vector<double> v(2 * 4 * std::size_t(d[0]) * std::size_t(d[1]) * std::size_t(d[2]));
+  std::memcpy(v.data(), r.take(v.size() * sizeof(double)), v.size() * sizeof(double));
+  return v;
+}
+
+}  // namespace
+
+fs::path checkpoint_dir_of(const std::string& restart) {
+  fs::path p(restart);
+  if (fs::exists(p / "checkpoint")) return p / "checkpoint";
+  return p;
+}
+
+// No connectivity state: donor cells are chosen by a total order (graph/overset.cpp better()),
+// so the connectivity rebuilt from the restored positions is the continuous run's.
+void write_checkpoint(const fs::path& dir, const std::string& name, std::span<const flow::Block> blocks, const CheckpointMeta& m) {
+  AtomicFile f(dir / (name + ".bin"));
+  Writer w{f};
+  f.write(kMagic2, 8);
+  w.str(m.case_name);
+  w.i64(m.step);
+  w.f64(m.time);
+  w.f64(m.dt_prev);
+  w.i64(m.iterations);
+  w.f64(m.res0);
+  w.i64(long(m.sums.size()));
+  for (double v : m.sums) w.f64(v);
+  w.i64(long(m.fields.size()));
+  for (const auto& [t, file] : m.fields) { w.f64(t); w.str(file); }
+  w.i64(long(blocks.size()));
+  for (const flow::Block& b : blocks) {
+    w.str(b.name);
+    for (int n : {b.L.ni, b.L.nj, b.L.nk}) w.i64(n);
+    write_levels(f, b);
+  }
+  f.write(kEnd2, 8);
+  f.commit();
+  Json meta = Json::object();
+  meta["case"] = m.case_name;
+  meta["file"] = name + ".bin";
+  meta["step"] = m.step;
+  meta["time"] = m.time;
+  meta["dt_prev"] = m.dt_prev;
+  meta["iterations"] = m.iterations;
+  Json bl = Json::object();
+  for (const flow::Block& b : blocks) bl[b.name] = Json::array(std::vector<int>{b.L.ni, b.L.nj, b.L.nk});
+  meta["blocks"] = bl;
+  atomic_write(dir / "checkpoint.json", meta.dump());
+}
+
+Checkpoint read_checkpoint(const fs::path& dir, const std::string& name, const std::string& case_name,
+                           std::span<const flow::Block> blocks) {
+  const auto path = dir / (name + ".bin");
+  std::string data;
+  try {
+    data = read_file(path);
+  } catch (const std::exception&) {
+    std::string others;   // checkpoints of other cases in the folder
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".bin") others += (others.empty() ? "" : ", ") + e.path().filename().string();
+    throw InputError(path.string(), "", "a checkpoint written by flapsim (--restart DIR names a run's checkpoint folder or its out folder)",
+                     others.empty() ? "no such file" : "no such file; the folder holds " + others + " (another case's)");
+  }
+  Reader r{data, path.string()};
+  const char* magic = r.take(8);
+  Checkpoint ck;
+  auto expect_blocks = [&](std::size_t n) {
+    if (n != blocks.size())
+      throw InputError(path.string(), "", "a checkpoint of " + std::to_string(blocks.size()) + " block(s)", std::to_string(n) + " block(s)");
+  };
+  auto expect_block = [&](std::size_t bi, const Checkpoint::BlockState& s) {
+    const flow::Block& b = blocks[bi];
+    const std::array<int, 3> d{b.L.ni, b.L.nj, b.L.nk};
+    if (s.name != b.name)
+      throw InputError(path.string(), "", "block " + std::to_string(bi + 1) + " named '" + b.name + "'", "'" + s.name + "'");
+    if (s.dims != d)
+      throw InputError(path.string(), "", "block '" + b.name + "' of " + dims_text(d) + " nodes", dims_text(s.dims));
+  };
+  if (std::memcmp(magic, kMagic1, 8) == 0) {   // the single-block format before multi-block runs
+    expect_blocks(1);
+    Checkpoint::BlockState s;
+    s.name = blocks[0].name;
+    for (int& n : s.dims) n = r.pod<std::int32_t>();
+    expect_block(0, s);
+    ck.meta.case_name = case_name;
+    ck.meta.step = r.i64();
+    ck.meta.time = r.f64();
+    ck.meta.dt_prev = r.f64();
+    ck.meta.iterations = r.i64();
+    ck.meta.res0 = r.f64();
+    s.values = read_levels(r, s.dims);
+    ck.blocks.push_back(std::move(s));
+  } else if (std::memcmp(magic, kMagic2, 8) == 0) {
+    CheckpointMeta& m = ck.meta;
+    m.case_name = r.str();
+    if (m.case_name != case_name)
+      throw InputError(path.string(), "", "a checkpoint of case '" + case_name + "'", "one of case '" + m.case_name + "'");
+    m.step = r.i64();
+    m.time = r.f64();
+    m.dt_prev = r.f64();
+    m.iterations = r.i64();
+    m.res0 = r.f64();
+    m.sums.resize(std::size_t(r.count(8)));
+    for (double& v : m.sums) v = r.f64();
+    m.fields.resize(std::size_t(r.count(16)));
+    for (auto& [t, file] : m.fields) { t = r.f64(); file = r.str(); }
+    const long nb = r.count(1);
+    expect_blocks(std::size_t(nb));
+    for (std::size_t bi = 0; bi < std::size_t(nb); ++bi) {
+      Checkpoint::BlockState s;
+      s.name = r.str();
+      for (int& n : s.dims) n = int(r.i64());
+      expect_block(bi, s);
+      s.values = read_levels(r, s.dims);
+      ck.blocks.push_back(std::move(s));
+    }
+    if (std::memcmp(r.take(8), kEnd2, 8) != 0) r.bad("no end marker");
+  } else {
+    r.bad("a file of another format");
+  }
+  if (r.at != data.size()) r.bad("a file " + std::to_string(data.size() - r.at) + " bytes longer than its contents");
+  return ck;
+}
+
+void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks) {
+  for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    flow::Block& b = blocks[bi];
+    const auto& L = b.L;
+    const double* p = ck.blocks[bi].values.data();
+    for (kernels::FieldSet* fs : {&b.q, &b.qn}) {
+      for (int c = 0; c < 4; ++c)
+        for (int k = 0; k < L.nk; ++k)
+          for (int j = 0; j < L.nj; ++j) {
+            std::memcpy((*fs)[c] + L.at(0, j, k), p, sizeof(double) * std::size_t(L.ni));
+            p += L.ni;
+          }
+      flow::fill_ghosts(b, *fs);
+    }
+  }
+}
+
+void trim_history(const fs::path& path, long last) {
+  if (!fs::exists(path)) return;
+  const std::string text = read_file(path);
+  std::string kept;
+  std::size_t at = 0;
+  bool header = true;
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) break;   // a row cut short by a kill
+    const std::string line = text.substr(at, end + 1 - at);
+    if (header || std::strtod(line.c_str(), nullptr) <= double(last)) kept += line;
+    header = false;
+    at = end + 1;
+  }
+  atomic_write(path, kept);
+}
+
+}  // namespace flapsim::run

@@ -1,0 +1,87 @@
+#pragma once
+// Outputs of a block: VTK fields (p, velocity, vorticity, Q), line probes, checkpoints.
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/case.hpp"
+#include "common/json.hpp"
+#include "common/vtk.hpp"
+#include "flow/block.hpp"
+#include "graph/overset.hpp"
+
+namespace flapsim::run {
+
+// p, velocity, vorticity ω = ∇×u and Q = ½(|Ω|² − |S|²) at the nodes; gradients by
+// ∂/∂x_j = J Σ_l S^l_j ∂/∂ξ^l, central inside, one-sided at non-periodic block faces.
+std::vector<VtkField> flow_fields(const flow::Block& b);
+void write_block_vts(const std::filesystem::path& path, const flow::Block& b);
+
+struct ProbeSample {
+  std::array<double, 3> x;
+  double q[4];
+  bool found;
+};
+std::vector<ProbeSample> sample_line(const flow::Block& b, const std::array<double, 3>& from,
+                                     const std::array<double, 3>& to, int points);
+// Writes probes/<name>.csv: x, y, z, p, u, v, w (points outside the block are skipped).
+void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s);
+
+// A line probe: `points` samples from `from` to `to` (earth frame, c).
+struct LineProbe {
+  std::string name;
+  std::array<double, 3> from{0, 0, 0}, to{1, 0, 0};
+  int points = 101;
+};
+// The [[probe]] tables of a case (docs/cases.md).
+std::vector<LineProbe> read_probes(const Section& root);
+// Samples each probe with `sample`, writes out/probes/<name>.csv and puts the extrema along
+// it into results["probes"][name] ({p,u,v,w}_{min,max}: scalar results a grid study can
+// follow, e.g. the cavity's u_min). Returns the file names for summary.json's outputs.
+using LineSampler = std::function<std::vector<ProbeSample>(const LineProbe&)>;
+Json write_probes(const std::filesystem::path& out, const std::vector<LineProbe>& probes, const LineSampler& sample, Json& results);
+
+// Checkpoint of a run, single- or multi-block: checkpoint/<name>.bin, one file written
+// atomically (a kill mid-write leaves the previous checkpoint whole), plus checkpoint.json
+// saying what it holds. Per block it keeps the node values of q and qn: at the end of step n
+// they are qⁿ and qⁿ⁻¹, the two levels the next BDF2 step reads (the step shifts
+// qnm1 ← qn before anything reads qnm1, so qⁿ⁻² is not needed); ghosts follow from the nodes.
+struct CheckpointMeta {
+  std::string case_name;
+  long step = 0;                  // physical time level n
+  double time = 0, dt_prev = 0;
+  long iterations = 0;            // steady: iterations done
+  double res0 = 0;                // steady: reference residual of the relative tolerance
+  std::vector<double> sums;       // the driver's running sums (time-mean loads and weight, counts)
+  std::vector<std::pair<double, std::string>> fields;   // field series written so far (time, file)
+};
+struct Checkpoint {
+  CheckpointMeta meta;
+  struct BlockState {
+    std::string name;
+    std::array<int, 3> dims{};
+    std::vector<double> values;   // q then qn, 4 variables each, nodes i fastest
+  };
+  std::vector<BlockState> blocks;
+};
+
+// Where --restart DIR points: DIR/checkpoint if it exists (a run's out folder), else DIR.
+std::filesystem::path checkpoint_dir_of(const std::string& restart);
+void write_checkpoint(const std::filesystem::path& dir, const std::string& name, std::span<const flow::Block> blocks,
+                      const CheckpointMeta& m);
+// Reads dir/<name>.bin (also a single-block checkpoint of the first format, FLAPCKP1) and
+// checks it against the case and its blocks: InputError naming the file and what differs
+// (case, block count, block name, dims, truncated or foreign file).
+Checkpoint read_checkpoint(const std::filesystem::path& dir, const std::string& name, const std::string& case_name,
+                           std::span<const flow::Block> blocks);
+// Copies the checkpoint's q and qn into the blocks (node values; ghosts filled from them).
+// Call after the blocks were moved to the checkpoint's time and the connectivity rebuilt.
+void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks);
+// A restarted run's history continues after the checkpoint: rows whose first column (step or
+// iteration) is past `last` (written after the checkpoint by the run that stopped) are dropped.
+void trim_history(const std::filesystem::path& path, long last);
+
+}  // namespace flapsim::run

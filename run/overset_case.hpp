@@ -1,0 +1,39 @@
+#pragma once
+// Multi-block overset cases: a case file with [[block]] tables (docs/overset.md lists every
+// key), read into a MultiBlockSetup and run end to end (history.csv with loads, summary.json
+// with loads.<block>.cf/cm and loads.total.cf/cm, fields per block).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/case.hpp"
+#include "run/flow_run.hpp"
+#include "graph/multiblock.hpp"
+#include "run/output.hpp"
+
+namespace flapsim::run {
+
+struct OversetCase {
+  std::string name, file;
+  graph::MultiBlockSetup setup;
+  std::vector<flow::PrescribedMotion> motion;   // per block (also in setup.motion)
+  double p0 = 0;
+  std::array<double, 3> u0{0, 0, 0};
+  bool steady = true;
+  double dt = 0.01;
+  long steps = 0;
+  flow::PseudoControl pc;
+  double ref_area = 1, ref_length = 1;     // loads coefficients: F/(½ S), M/(½ S c) (ρ = U = 1)
+  std::array<double, 3> ref_center{0, 0, 0};
+  long fields_every = 0;
+  long checkpoint_every = 0;                // iterations (steady) or steps; 0: at the end only
+  double average_from = 0;                  // unsteady: time means of the loads over t >= this
+  std::vector<LineProbe> probes;            // sampled at the end from the best donor cell of any block
+};
+
+// A case with at least one [[block]] table.
+bool is_overset_case(const Case& c);
+OversetCase read_overset_case(Case& c);
+int run_overset(OversetCase oc, const RunSetup& setup);
+
+}  // namespace flapsim::run

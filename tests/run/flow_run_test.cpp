@@ -1,0 +1,244 @@
+// The flow driver's contracts: restart continues bit for bit; Ctrl-C writes a checkpoint;
+// divergence stops with block, cell and variable and keeps the last good checkpoint; bad
+// case input names the file and key.
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+
+#include <gtest/gtest.h>
+
+#include "common/case.hpp"
+#include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/json.hpp"
+#include "common/progress.hpp"
+#include "run/flow_run.hpp"
+#include "run/output.hpp"
+
+using namespace flapsim;
+using namespace flapsim::graph;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUnsteady = R"(
+[case]
+name = "restart"
+[grid]
+points = [17, 13, 11]
+cluster = [0.5, 0.5, 0.0]
+wave = 0.04
+[bc]
+i_lo = "farfield"
+i_hi = "farfield"
+j_lo = "wall"
+j_hi = { type = "wall", velocity = [1.0, 0.0, 0.0] }
+k_lo = "periodic"
+k_hi = "periodic"
+[flow]
+re = 200
+[freestream]
+velocity = [0.3, 0.0, 0.0]
+[motion]
+omega = [0.0, 0.0, 0.2]
+[time]
+mode = "unsteady"
+dt = 0.05
+steps = STEPS
+[solver]
+max_iterations = 8
+[output]
+checkpoint_every = 3
+)";
+
+fs::path out_dir(const std::string& name) {
+  fs::path p = fs::path(FLAPSIM_BINARY_DIR) / "test-out" / name;
+  fs::remove_all(p);
+  return p;
+}
+
+run::FlowCase unsteady_case(int steps) {
+  std::string text = kUnsteady;
+  text.replace(text.find("STEPS"), 5, std::to_string(steps));
+  Case c = Case::from_string(text, "restart.toml");
+  return run::read_flow_case(c);
+}
+
+bool same_bytes(const fs::path& a, const fs::path& b) {
+  std::string x = read_file(a), y = read_file(b);
+  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size()) == 0;
+}
+
+}  // namespace
+
+TEST(FlowRun, RestartContinuesBitForBit) {
+  run::RunSetup a;
+  a.out = out_dir("restart-continuous");
+  a.threads = 2;
+  a.quiet = true;
+  ASSERT_EQ(run::run_flow(unsteady_case(8), a), 0);
+
+  run::RunSetup b = a;
+  b.out = out_dir("restart-split");
+  ASSERT_EQ(run::run_flow(unsteady_case(5), b), 0);
+  run::RunSetup c = b;
+  c.restart = b.out.string();
+  ASSERT_EQ(run::run_flow(unsteady_case(8), c), 0);
+
+  EXPECT_TRUE(same_bytes(a.out / "checkpoint/restart.bin", b.out / "checkpoint/restart.bin"))
+      << "restarted run differs from the continuous one";
+  // The history continues: 8 rows plus the header in both.
+  auto lines = [](const fs::path& p) { std::string s = read_file(p); return std::count(s.begin(), s.end(), '\n'); };
+  EXPECT_EQ(lines(a.out / "history.csv"), 9);
+  EXPECT_EQ(lines(b.out / "history.csv"), 9);
+}
+
+TEST(FlowRun, SteadyRestartContinuesBitForBit) {
+  auto steady = [](int max_it) {
+    Case c = Case::from_string("[case]\nname = \"steady\"\n[grid]\npoints = [17, 17, 2]\n[bc]\n"
+                               "j_hi = { type = \"wall\", velocity = [1.0, 0.0, 0.0] }\nk_lo = \"periodic\"\n"
+                               "k_hi = \"periodic\"\n[flow]\nre = 100\n[solver]\nmax_iterations = " +
+                                   std::to_string(max_it) + "\ntolerance = 1e-12\n",
+                               "steady.toml");
+    return run::read_flow_case(c);
+  };
+  run::RunSetup a;
+  a.out = out_dir("steady-continuous");
+  a.threads = 2;
+  a.quiet = true;
+  EXPECT_EQ(run::run_flow(steady(300), a), 1);   // not converged at the cap: exit 1
+  run::RunSetup b = a;
+  b.out = out_dir("steady-split");
+  EXPECT_EQ(run::run_flow(steady(170), b), 1);
+  run::RunSetup c = b;
+  c.restart = b.out.string();
+  EXPECT_EQ(run::run_flow(steady(300), c), 1);
+  EXPECT_TRUE(same_bytes(a.out / "checkpoint/steady.bin", b.out / "checkpoint/steady.bin"));
+}
+
+TEST(FlowRun, RestartsFromACheckpointOfTheFirstFormat) {
+  // Checkpoints written before multi-block runs (magic FLAPCKP1: dims, step, time, dt_prev,
+  // iterations, res0, q and qn) stay readable: one rewritten in that layout from a step-5
+  // checkpoint continues to the continuous run's step 8 bit for bit.
+  run::RunSetup a;
+  a.out = out_dir("format1-continuous");
+  a.threads = 1;
+  a.quiet = true;
+  ASSERT_EQ(run::run_flow(unsteady_case(8), a), 0);
+  run::RunSetup b = a;
+  b.out = out_dir("format1-split");
+  ASSERT_EQ(run::run_flow(unsteady_case(5), b), 0);
+  run::FlowCase fc = unsteady_case(8);
+  const flow::Block blk = flow::make_block(fc.grid, fc.bc, fc.file);
+  const run::Checkpoint k = run::read_checkpoint(b.out / "checkpoint", "restart", "restart", std::span<const flow::Block>(&blk, 1));
+  std::string v1 = "FLAPCKP1";
+  auto put = [&](const auto& v) { v1.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (int n : k.blocks[0].dims) put(std::int32_t(n));
+  put(std::int64_t(k.meta.step)); put(k.meta.time); put(k.meta.dt_prev); put(std::int64_t(k.meta.iterations)); put(k.meta.res0);
+  for (double v : k.blocks[0].values) put(v);
+  fs::remove_all(b.out / "checkpoint");
+  atomic_write(b.out / "checkpoint/restart.bin", v1);
+  run::RunSetup c = b;
+  c.restart = b.out.string();
+  ASSERT_EQ(run::run_flow(fc, c), 0);
+  EXPECT_TRUE(same_bytes(a.out / "checkpoint/restart.bin", b.out / "checkpoint/restart.bin"));
+}
+
+TEST(FlowRun, ResultsIndependentOfThreadCount) {
+  run::RunSetup a;
+  a.out = out_dir("threads-1");
+  a.threads = 1;
+  a.quiet = true;
+  run::RunSetup b = a;
+  b.out = out_dir("threads-2");
+  b.threads = 2;
+  ASSERT_EQ(run::run_flow(unsteady_case(4), a), 0);
+  ASSERT_EQ(run::run_flow(unsteady_case(4), b), 0);
+  EXPECT_TRUE(same_bytes(a.out / "checkpoint/restart.bin", b.out / "checkpoint/restart.bin"));
+}
+
+TEST(FlowRun, InterruptWritesCheckpointAndStops) {
+  run::RunSetup a;
+  a.out = out_dir("interrupt");
+  a.threads = 1;
+  a.quiet = true;
+  install_interrupt_handler();
+  std::raise(SIGINT);   // as if Ctrl-C came during the first step
+  int code = -1;
+  code = run::run_flow(unsteady_case(20), a);
+  clear_interrupt();
+  EXPECT_EQ(code, 1);
+  Json s = Json::parse(read_file(a.out / "summary.json"));
+  EXPECT_EQ(s.find("results")->find("status")->string(), "interrupted");
+  EXPECT_EQ(s.find("results")->find("steps")->number(), 1);
+  EXPECT_TRUE(fs::exists(a.out / "checkpoint/restart.bin"));
+}
+
+TEST(FlowRun, DivergenceNamesBlockCellVariableAndKeepsCheckpoint) {
+  // Negative viscosity (anti-diffusion) makes every grid-scale disturbance grow: the run must
+  // stop with a RunError naming block, cell and variable, with the summary saying so and the
+  // last periodic checkpoint intact.
+  run::FlowCase fc = unsteady_case(200);
+  fc.prm.re = -20.0;
+  fc.checkpoint_every = 1;
+  run::RunSetup a;
+  a.out = out_dir("diverge");
+  a.threads = 1;
+  a.quiet = true;
+  try {
+    run::run_flow(fc, a);
+    FAIL() << "an anti-diffusive run did not diverge";
+  } catch (const RunError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("block restart"), std::string::npos) << m;
+    EXPECT_NE(m.find("step"), std::string::npos) << m;
+    EXPECT_NE(m.find("cell ("), std::string::npos) << m;
+    EXPECT_NE(m.find("variable "), std::string::npos) << m;
+    EXPECT_NE(m.find("pseudo-iteration"), std::string::npos) << m;
+    Json s = Json::parse(read_file(a.out / "summary.json"));
+    EXPECT_EQ(s.find("results")->find("status")->string(), "diverged");
+    Json ck = Json::parse(read_file(a.out / "checkpoint/checkpoint.json"));
+    EXPECT_GE(ck.find("step")->number(), 1);
+    const flow::Block b = flow::make_block(fc.grid, fc.bc, fc.file);
+    const run::Checkpoint k = run::read_checkpoint(a.out / "checkpoint", "restart", "restart", std::span<const flow::Block>(&b, 1));
+    for (double v : k.blocks[0].values) ASSERT_TRUE(std::isfinite(v)) << "checkpoint holds a non-finite value";
+  }
+}
+
+TEST(FlowRun, BadInputNamesFileAndKey) {
+  auto expect_key = [](const std::string& text, const std::string& key) {
+    Case c = Case::from_string(text, "bad.toml");
+    try {
+      run::read_flow_case(c);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, "bad.toml");
+      EXPECT_EQ(e.key, key) << e.what();
+    }
+  };
+  expect_key("[flow]\nre = 100\nreynolds = 5\n", "flow.reynolds");              // unknown key
+  expect_key("[flow]\nre = \"high\"\n", "flow.re");                             // wrong type
+  expect_key("[flow]\nre = -1\n", "flow.re");                                   // non-positive
+  expect_key("[flow]\n[grid]\npoints = [0, 5, 5]\n", "grid.points");            // non-positive size
+  expect_key("[flow]\n[bc]\ni_lo = \"slippery\"\n", "bc.i_lo");                 // unknown choice
+  expect_key("[flow]\n[time]\nmode = \"unsteady\"\nsteps = 0\n", "time.steps");
+}
+
+TEST(FlowRun, LeftHandedGridIsRejectedWithCell) {
+  kernels::GridPoints g("flipped", 5, 5, 5);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i) g.set(i, j, k, {-double(i), double(j), double(k)});   // x reversed
+  std::array<flow::FaceBc, 6> bc;
+  try {
+    flow::make_block(g, bc, "grid.toml");
+    FAIL() << "left-handed grid accepted";
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("grid.toml"), std::string::npos);
+    EXPECT_NE(m.find("node (0, 0, 0)"), std::string::npos) << m;
+  }
+}

@@ -1,0 +1,132 @@
+// Overset case files (graph/overset_case.hpp): bad input names the file and the key; a small
+// run writes history.csv and summary.json with the loads of every wall block and the total.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/json.hpp"
+#include "run/overset_case.hpp"
+
+using namespace flapsim;
+using namespace flapsim::graph;
+using namespace flapsim::flow;
+using namespace flapsim::run;
+
+namespace {
+const char* base = R"(
+[case]
+name = "ov"
+[[block]]
+name = "background"
+type = "box"
+points = [25, 25, 3]
+lo = [-3.0, -3.0, 0.0]
+hi = [3.0, 3.0, 0.2]
+bc = { i_lo = "farfield", i_hi = "farfield", j_lo = "farfield", j_hi = "farfield", k_lo = "symmetry", k_hi = "symmetry" }
+[[block]]
+name = "cyl"
+type = "cylinder"
+points = [33, 13, 3]
+radius = 0.5
+outer_radius = 1.5
+z_hi = 0.2
+[overset]
+hole_margin = 0.05
+[flow]
+re = 20.0
+[freestream]
+velocity = [1.0, 0.0, 0.0]
+[initial]
+velocity = [1.0, 0.0, 0.0]
+[time]
+mode = "unsteady"
+dt = 0.05
+steps = 2
+[solver]
+max_iterations = 5
+[loads]
+area = 0.2
+)";
+}  // namespace
+
+TEST(OversetCase, BadInputNamesTheKey) {
+  std::string bad = std::string(base) + "\n[[block]]\nname = \"x\"\ntype = \"cylinder\"\nradius = 1.0\nouter_radius = 0.5\n";
+  Case c = Case::from_string(bad, "bad.toml");
+  try {
+    read_overset_case(c);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("outer_radius"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.toml"), std::string::npos) << m;
+  }
+  Case u = Case::from_string(std::string(base) + "\n[overset.extra]\nunknown = 1\n", "bad.toml");
+  EXPECT_THROW(read_overset_case(u), InputError);
+}
+
+TEST(OversetCase, LineProbeCrossesBothBlocksAndSkipsTheBody) {
+  // From the upstream background through the cylinder grid and the body to the wake: samples
+  // inside the body (no block has a field donor there) are skipped; u in the probe CSV comes
+  // from whichever block holds the point, and its extrema reach the summary.
+  Case c = Case::from_string(std::string(base) + "[[probe]]\nname = \"axis\"\nfrom = [-2.5, 0.0, 0.1]\nto = [2.5, 0.0, 0.1]\npoints = 51\n", "ov.toml");
+  OversetCase oc = read_overset_case(c);
+  RunSetup rs;
+  rs.out = std::filesystem::temp_directory_path() / ("flapsim_ov_probe_" + std::to_string(::getpid()));
+  rs.threads = 1;
+  rs.quiet = true;
+  run_overset(std::move(oc), rs);
+  std::ifstream f(rs.out / "probes" / "axis.csv");
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line.rfind("x [c],y [c],z [c],p", 0), 0u) << line;
+  int rows = 0;
+  double xmin_gap = 1e9, xmax_gap = -1e9;
+  for (double prev = -1e9; std::getline(f, line); ++rows) {
+    const double x = std::stod(line);
+    if (x - prev > 0.2) { xmin_gap = prev; xmax_gap = x; }   // the jump across the body
+    prev = x;
+  }
+  EXPECT_LT(rows, 51);
+  EXPECT_GT(rows, 35);
+  EXPECT_NEAR(xmin_gap, -0.5, 0.15);   // the body (radius 0.5) is skipped, not more
+  EXPECT_NEAR(xmax_gap, 0.5, 0.15);
+  Json j = Json::parse(flapsim::read_file(rs.out / "summary.json"));
+  ASSERT_TRUE(j.at_path("results.probes.axis.u_min"));
+  EXPECT_LT(j.at_path("results.probes.axis.u_min")->number(), j.at_path("results.probes.axis.u_max")->number());
+  std::filesystem::remove_all(rs.out);
+}
+
+TEST(OversetCase, RunWritesHistoryAndLoadsPerWallBlockAndTotal) {
+  Case c = Case::from_string(base, "ov.toml");
+  ASSERT_TRUE(is_overset_case(c));
+  OversetCase oc = read_overset_case(c);
+  RunSetup rs;
+  rs.out = std::filesystem::temp_directory_path() / ("flapsim_ov_case_" + std::to_string(::getpid()));
+  rs.threads = 2;
+  rs.quiet = true;
+  run_overset(std::move(oc), rs);
+  std::ifstream f(rs.out / "summary.json");
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  Json j = Json::parse(text);
+  ASSERT_TRUE(j.find("loads"));
+  for (const char* b : {"cyl", "total"}) {
+    ASSERT_TRUE(j["loads"].find(b)) << b;
+    EXPECT_EQ(j["loads"][b]["cf"].items().size(), 3u);
+    EXPECT_EQ(j["loads"][b]["cm"].items().size(), 3u);
+  }
+  EXPECT_GT(j["loads"]["total"]["cf"].items()[0].number(), 0.0);   // drag in the flow direction
+  std::ifstream h(rs.out / "history.csv");
+  std::string header;
+  std::getline(h, header);
+  EXPECT_NE(header.find("loads.total.cf[0]"), std::string::npos);
+  int rows = 0;
+  for (std::string line; std::getline(h, line);) ++rows;
+  EXPECT_EQ(rows, 2);
+  EXPECT_TRUE(std::filesystem::exists(rs.out / "fields" / "flow.pvd"));
+  std::filesystem::remove_all(rs.out);
+}
