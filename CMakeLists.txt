@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Executables at the top of the build tree, whatever it is called (DESIGN.md).
+# Executables at the top of the build tree, whatever it is called (docs/conventions.md).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(FLAPSIM_NATIVE "Compile for the build machine (-march=native)" ON)
@@ -37,7 +37,7 @@ target_compile_definitions(flapsim_options INTERFACE
   FLAPSIM_VERSION="${PROJECT_VERSION}" FLAPSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_include_directories(flapsim_options INTERFACE ${CMAKE_SOURCE_DIR})
 
-# One static library per layer; each folder's CMakeLists.txt says what it may link (DESIGN.md).
+# One static library per layer; each folder's CMakeLists.txt says what it may link (docs/conventions.md).
 foreach(layer common kernels meshgen flow graph run flight coupling)
   add_subdirectory(${layer})
 endforeach()

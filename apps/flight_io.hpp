@@ -1,7 +1,7 @@
 #pragma once
 // Shared by `flapsim trim`, `flapsim stability` and the flight RunKind of `flapsim run`:
 // opening a flight case, the aerodynamic model it names, history.csv rows with the column names
-// of DESIGN.md, the summary.json blocks, and trimmed.toml.
+// of docs/conventions.md, the summary.json blocks, and trimmed.toml.
 #include <filesystem>
 #include <memory>
 

@@ -49,7 +49,7 @@ M3 mul(const M3& a, const M3& b) {
 struct Flapping {
   double amplitude = 2.0, r2 = 1.35;   // Φ (rad), r₂ (c)
   double period() const { return 2 * amplitude * r2; }   // T = 1/n, n = U/(2Φ r₂), U = 1
-  // Wing frame at rest (DESIGN.md frames): right x_w = y_E, z_w = −x_E; left x_w = −y_E, z_w = −x_E.
+  // Wing frame at rest (docs/conventions.md "Frames"): right x_w = y_E, z_w = −x_E; left x_w = −y_E, z_w = −x_E.
   RigidState at(double t, int side, double root_y) const {
     const double w = 2 * std::numbers::pi / period(), phi = 0.5 * amplitude * std::sin(w * t) * side;
     const double dphi = 0.5 * amplitude * w * std::cos(w * t) * side, ddphi = -0.5 * amplitude * w * w * std::sin(w * t) * side;
@@ -64,7 +64,7 @@ struct Flapping {
   }
 };
 
-// The flow solver has no slit treatment yet (numerics.md §9.3): on the sheet past root and
+// The flow solver has no slit treatment yet (docs/numerics.md §9.3): on the sheet past root and
 // tip (and at the zero-thickness root station) a wing grid's upper and lower j = 0 points
 // coincide, so 1/J = 0 there. For timing, such sections are opened: their two sides are
 // pushed apart along y_w by 0.003 c, less outwards.

@@ -1,5 +1,5 @@
 #pragma once
-// Error types with the exit codes of the command-line contract (DESIGN.md):
+// Error types with the exit codes of the command-line contract (docs/conventions.md):
 //   InputError -> exit 2 (bad input: names the file, the key or cell, what was expected)
 //   RunError   -> exit 1 (the run failed: diverged, did not converge; says where)
 #include <stdexcept>

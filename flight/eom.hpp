@@ -1,6 +1,6 @@
 #pragma once
 // Equations of motion of a rigid body carrying N rigid wings with prescribed relative motion
-// (full Newton-Euler, flight-dynamics.md §2): the accelerations come from one 6x6 solve of the
+// (full Newton-Euler, docs/flight.md §2): the accelerations come from one 6x6 solve of the
 // spatial inertia about the body CM O per evaluation, with every wing-inertia term (wing
 // acceleration, Coriolis and gyroscopic terms, body-rotation terms, time-varying inertia,
 // wing weight). Quaternion attitude (body -> earth). All quantities non-dimensional.
@@ -37,7 +37,7 @@ struct Loads {
   Load total() const;
 };
 
-// Inertial quantities of wing i at time t (flight-dynamics.md §2.1), body axes.
+// Inertial quantities of wing i at time t (docs/flight.md §2.1), body axes.
 struct WingInertia {
   double m;
   Vec3 r, rd, rdd;      // O -> wing CM and its body-frame derivatives
@@ -50,7 +50,7 @@ struct Accel {
   Vec3 dv, dw;          // v̇, ω̇ (body-frame derivatives of the body-axis components)
 };
 // Solves [m E, -[s]x; [s]x, I_O] (v̇, ω̇) = -R(0, 0) with R the per-body Newton-Euler residual
-// of flight-dynamics.md §2.5 (flight-dynamics.md §2.4 gives the same system in expanded form).
+// of docs/flight.md §2.5 (docs/flight.md §2.4 gives the same system in expanded form).
 Accel accelerations(const Insect& ins, double t, const BodyState& s, const Load& aero);
 // dy/dt for y = (v, ω, q, x_E).
 StateVec derivative(const Insect& ins, double t, const BodyState& s, const Load& aero);

@@ -58,7 +58,7 @@ FlightCase read_flight_case(const Case& c) {
   fc.sim.corrector_passes = f.positive("corrector_passes", 1);
   fc.sim.dt = ins.T / fc.steps;
   // RK4 and the predictor-corrector lose order on a step that straddles a flip-window edge
-  // (flight-dynamics.md §2.10): say so when the edges miss the step boundaries.
+  // (docs/flight.md §2.10): say so when the edges miss the step boundaries.
   for (double b : ins.breakpoints()) {
     double k = b / fc.sim.dt;
     if (std::abs(k - std::round(k)) > 1e-6) {

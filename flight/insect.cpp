@@ -173,7 +173,7 @@ Insect parse_insect(const Section& root, const std::filesystem::path& dir, const
   // Body (Table 1). The wing root lies l1 from the body CM; χ0 is the free body angle (the
   // body angle at which the root is straight above the CM when the body hangs from it), so
   // at body angle χ the CM -> root line is at χ + 90° - χ0 above x_b. [Derived from the
-  // table caption of Liang & Sun 2013 and the trimmed φ̄ of their ESM; flight-dynamics.md §4.3
+  // table caption of Liang & Sun 2013 and the trimmed φ̄ of their ESM; docs/flight.md §4.3
   // flags the definition as unverified.]
   ins.m_body = sb.positive("mass_mg", 0.0) * 1e-6 / M;
   const double lb = sb.positive("length_mm", 0.0) * 1e-3;

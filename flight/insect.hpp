@@ -1,10 +1,10 @@
 #pragma once
 // A model insect: a rigid body carrying N rigid wings whose motion relative to the body is
 // prescribed. Read from an insect file (cases/insects/*.toml, SI units / mm / mg as the keys
-// say) and stored non-dimensionally (DESIGN.md: length c, velocity U = 2Φ n r2, time c/U,
+// say) and stored non-dimensionally (docs/conventions.md "Units": length c, velocity U = 2Φ n r2, time c/U,
 // mass ½ρSc, inertia ½ρSc³, with S the area of the wing pair).
 //
-// Body frame (flight-dynamics.md §1): origin at the CM of the wingless body, x_b forward and
+// Body frame (docs/flight.md §1): origin at the CM of the wingless body, x_b forward and
 // horizontal at the hover attitude (so the long axis is at the body angle χ above x_b),
 // y_b right, z_b down.
 #include <filesystem>
@@ -33,7 +33,7 @@ struct Reference {
   double moment() const { return force() * c; }
 };
 
-// Chord distribution: Ellington's beta distribution (flight-dynamics.md §8.2) matching r2/R;
+// Chord distribution: Ellington's beta distribution (docs/flight.md §8.2) matching r2/R;
 // the feathering axis (x_w) lies x0 of the local chord behind the leading edge.
 struct Planform {
   double R = 0;      // span (c)

@@ -3,7 +3,7 @@
 // Liu-style Fourier series, periodic tabulated spline) and the wing pose they give (rotation
 // wing -> body, angular velocity and acceleration relative to the body, all analytic).
 //
-// Angles (flight-dynamics.md §4.2): phi = positional (stroke) angle, positive rearward, measured
+// Angles (docs/flight.md §4.2): phi = positional (stroke) angle, positive rearward, measured
 // from the lateral axis in the stroke plane; theta = deviation, positive above the stroke plane;
 // psi = feathering, positive leading edge up (psi = alpha in the downstroke).
 // Time is non-dimensional (c/U) inside the flight layer.
@@ -33,7 +33,7 @@ class AngleLaw {
 
 // Liang & Sun 2013 eqs 2.3-2.5: phi = phi_mean + ½Phi cos(2πt/T); psi = alpha_d in the downstroke,
 // pi - alpha_u in the upstroke, and a flip of duration dt_r centred on each reversal
-// (symmetric rotation, flight-dynamics.md §4.1): psi̇ = (Δψ/Δt_r)(1 - cos 2πs).
+// (symmetric rotation, docs/flight.md §4.1): psi̇ = (Δψ/Δt_r)(1 - cos 2πs).
 class LiangSunLaw : public AngleLaw {
  public:
   struct Params {
@@ -97,7 +97,7 @@ struct WingPose {
   Vec3 dOmega;   // its time derivative in the body frame
 };
 
-// flight-dynamics.md §4.2: C_bw = R_y(-beta) R_z(phi) R_x(-theta) R_y(psi) B for the right wing;
+// docs/flight.md §4.2: C_bw = R_y(-beta) R_z(phi) R_x(-theta) R_y(psi) B for the right wing;
 // the left wing is the mirror image P C P, P = diag(1,-1,1).
 WingPose wing_pose(const StrokeAngles& a, double beta, bool left);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Quasi-steady blade-element model (flight-dynamics.md §9.1): per spanwise strip, translational
+// Quasi-steady blade-element model (docs/flight.md §9.1): per spanwise strip, translational
 // lift and drag with Dickinson et al. 1999 coefficients, rotational circulation (Sane &
 // Dickinson 2002) and the added-mass normal force; the local inflow includes the body
 // translation and rotation (Sunada et al. 2004, Appendix B). The body itself carries no load

@@ -1,6 +1,6 @@
 #pragma once
 // Small rigid-body helpers shared by the flight layer: skew matrices, elementary rotations,
-// quaternion <-> Euler angles (3-2-1), all in the frames of DESIGN.md (z down).
+// quaternion <-> Euler angles (3-2-1), all in the frames of docs/conventions.md (z down).
 #include <algorithm>
 #include <cmath>
 
@@ -30,7 +30,7 @@ struct Euler {
   double roll = 0, pitch = 0, yaw = 0;   // phi, theta, psi (rad), C_Eb = Rz(yaw) Ry(pitch) Rx(roll)
 };
 
-// flight-dynamics.md §3: phi = atan2(2(q0q1+q2q3), 1-2(q1²+q2²)), theta = asin(2(q0q2-q1q3)), ...
+// docs/flight.md §3: phi = atan2(2(q0q1+q2q3), 1-2(q1²+q2²)), theta = asin(2(q0q2-q1q3)), ...
 inline Euler euler_angles(const Quat& q) {
   double q0 = q.w(), q1 = q.x(), q2 = q.y(), q3 = q.z();
   Euler e;

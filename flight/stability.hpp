@@ -1,5 +1,5 @@
 #pragma once
-// Linear stability of hover with the averaged model (Sun & Xiong 2005; flight-dynamics.md §7):
+// Linear stability of hover with the averaged model (Sun & Xiong 2005; docs/flight.md §7):
 // aerodynamic derivatives from u, w, q (longitudinal) and v, p, r (lateral) series about the
 // trimmed kinematics on a tethered body (constant body velocity and rate, x_b horizontal,
 // cycle-mean loads), slopes by least squares over ±step, ±2 step, ... ±range (a central

@@ -1,5 +1,5 @@
 #pragma once
-// The periodic hover solution by shooting (Liang & Sun ESM §S3.2-S3.4; flight-dynamics.md §6).
+// The periodic hover solution by shooting (Liang & Sun ESM §S3.2-S3.4; docs/flight.md §6).
 //
 // Unknowns z = (u0, w0, q0, θ0, α_d, α_u, φ̄). Residual, one wingbeat flown from z:
 //   R = [u(T)-u0, w(T)-w0, q(T)-q0, θ(T)-θ0,  Δx_E/T, Δz_E/T,  mean θ]

@@ -47,7 +47,7 @@ void wall(Block& b, int d, int side, const FaceBc& fb) {
 }
 
 void wall_pressure(Block& b, int d, int side, std::vector<double>& scratch) {
-  // (S^d·S^d) p_d + Σ_t (S^d·S^t) p_t = −(S^d·a_w)/J, p_d one-sided 2nd order (numerics.md §9.1).
+  // (S^d·S^d) p_d + Σ_t (S^d·S^t) p_t = −(S^d·a_w)/J, p_d one-sided 2nd order (docs/numerics.md §9.1).
   // Tangential derivatives read neighbouring wall nodes, so the new values go to a buffer first
   // (Jacobi over the face): the result does not depend on the thread count.
   const bool accel = b.motion.moving();
@@ -76,8 +76,8 @@ void wall_pressure(Block& b, int d, int side, std::vector<double>& scratch) {
 }
 
 void farfield(Block& b, int d, int side, const FlowParams& prm, const FarState& far) {
-  // Linearised characteristics (numerics.md §9.4), here with the grid velocity w of a moving
-  // far-field face (numerics.md §9.4 covers w = 0 only; derived for this code from the normal
+  // Linearised characteristics (docs/numerics.md §9.4), here with the grid velocity w of a moving
+  // far-field face (docs/numerics.md §9.4 covers w = 0 only; derived for this code from the normal
   // Jacobian of E = (βΘ, u U + n p), U = Θ − w_n, about the interior state): for (p, u_n)
   // λ± = h ± c, h = Θ − w_n/2, c² = h² + β, invariants p + λ u_n; the double wave λ = U moves
   // the tangential velocity with t·u − t·u_r (p + U u_n)/(β + UΘ) (left eigenvector), upwind by

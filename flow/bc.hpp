@@ -1,5 +1,5 @@
 #pragma once
-// Boundary conditions applied after every pseudo-iteration (explicit, numerics.md §9): moving
+// Boundary conditions applied after every pseudo-iteration (explicit, docs/numerics.md §9): moving
 // no-slip walls with the wall pressure from the normal momentum equation, characteristic far
 // field (with the grid velocity of a moving far-field face), symmetry, axis (ring means at
 // collapsed pole lines); then the ghost layers (periodic copies, mirror images).

@@ -24,7 +24,7 @@ struct FaceBc {
 };
 
 // Rigid motion at one instant: x = X0 + R x̂ (x̂ in the block frame), body angular velocity
-// Ω and Ω̇ in the earth frame (numerics.md §2.3, §9.1).
+// Ω and Ω̇ in the earth frame (docs/numerics.md §2.3, §9.1).
 struct RigidState {
   std::array<double, 3> X0{0, 0, 0}, V0{0, 0, 0}, A0{0, 0, 0};
   std::array<std::array<double, 3>, 3> R{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
@@ -82,7 +82,7 @@ struct Block {
 Block make_block(const kernels::GridPoints& g, const std::array<FaceBc, 6>& bc, const std::string& file);
 
 // Places the block at a rigid state: x = X0 + R x̂, S = R Ŝ, S_t = −w·S with the analytic grid
-// velocity w (numerics.md §2.3).
+// velocity w (docs/numerics.md §2.3).
 void apply_motion(Block& b, const RigidState& m);
 
 // Fills ghost layers of a 4-variable field set: periodic copies, mirror images at symmetry

@@ -1,5 +1,5 @@
 #pragma once
-// Wall loads of one block (numerics.md §12): pressure and viscous force, moment about a given
+// Wall loads of one block (docs/numerics.md §12): pressure and viscous force, moment about a given
 // point and the aerodynamic power, integrated node by node over the wall faces with the
 // surface vector n dA = ±S^d (earth-frame metrics; + on a low face, − on a high face: into
 // the fluid) and trapezoidal weights (½ on the edges of a non-periodic face direction).

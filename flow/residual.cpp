@@ -1,4 +1,4 @@
-// R* = Σ_d δ_d(E − E_v) + (1/J) BDF(q) − source, and the spectral radii r_d (numerics.md §3-6).
+// R* = Σ_d δ_d(E − E_v) + (1/J) BDF(q) − source, and the spectral radii r_d (docs/numerics.md §3-6).
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -33,7 +33,7 @@ struct FaceRows {
 };
 
 // Faces f (between nodes f and f+1) that use only real data; others copy the nearest
-// real face (second order next to physical boundaries, numerics.md §4.3 option (a)).
+// real face (second order next to physical boundaries, docs/numerics.md §4.3 option (a)).
 void face_range(const Block& b, int d, int& flo, int& fhi) {
   const int n = b.L.n(d);
   Bc lo = b.bc[face_id(d, 0)].type, hi = b.bc[face_id(d, 1)].type;

@@ -131,7 +131,7 @@ flow::PseudoReport MultiBlockSolver::step(double dt, const flow::PseudoControl& 
   auto t0 = std::chrono::steady_clock::now();
   for (auto& b : b_) { b.qnm1 = b.qn; b.qn = b.q; }
   if (n_ == 0) tt_ = {1.0 / dt, 1.0 / dt, 0.0};   // BDF1 start-up
-  else {                                            // variable-step BDF2 (numerics.md §6.1)
+  else {                                            // variable-step BDF2 (docs/numerics.md §6.1)
     double w = dt / dt_prev_;
     tt_ = {(1 + 2 * w) / (1 + w) / dt, (1 + w) / dt, w * w / (1 + w) / dt};
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Multi-block dual-time solver on moving overset grids (numerics.md §10.7): per physical step
+// Multi-block dual-time solver on moving overset grids (docs/numerics.md §10.7): per physical step
 // shift the time levels, move every block to t^{n+1}, update the connectivity (holes, fringes,
 // donors; re-entering nodes get every level interpolated), then pseudo-iterate with the flow
 // graph of graph/pseudo_graph.hpp (sweeps, exchanges, fixed-order convergence reduction).

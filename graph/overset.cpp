@@ -164,7 +164,7 @@ int DonorSearch::quality(const flow::Block& b, int i, int j, int k) const {
   for (int m = 0; m < 8; ++m) {
     int ii = wrap(i + (m & 1), L.ni), jj = wrap(j + ((m >> 1) & 1), L.nj), kk = wrap(k + ((m >> 2) & 1), L.nk);
     signed char t = b.iblank[std::size_t(L.at(ii, jj, kk))];
-    if (t == ib_hole) return 3;   // never interpolate from holes (numerics.md §10.4)
+    if (t == ib_hole) return 3;   // never interpolate from holes (docs/numerics.md §10.4)
     if (t == ib_receiver) q = 1;
   }
   return q;
@@ -374,7 +374,7 @@ Donor DonorSearch::find(const flow::Block& b, int self, const P3& p, const Donor
     }
   }
   if (best.found || !fallback) return best;
-  // Orphan fallback (numerics.md §10.6 (2)): the candidate cell nearest to the point, with
+  // Orphan fallback (docs/numerics.md §10.6 (2)): the candidate cell nearest to the point, with
   // its local coordinates clamped to [0, 1]³ (no extrapolation). The clamped point lies in
   // the cell's box, so a cell whose box is farther than the nearest so far (here or in the
   // other blocks: bound) cannot win, nor can the bins of a shell r around the point's bin,
@@ -734,7 +734,7 @@ void Connectivity::update(std::vector<flow::Block>& blocks) {
   }
   search_donors(blocks);
   // Nodes that were holes and are back in the solution (field or receiver) get every stored
-  // level interpolated from a donor (DESIGN.md "Lessons"): q, qn, qnm1.
+  // level interpolated from a donor (docs/conventions.md "Lessons"): q, qn, qnm1.
   stats_.reentered = 0;
   for (int bi = 0; bi < nb; ++bi) {
     flow::Block& b = blocks[std::size_t(bi)];

@@ -1,5 +1,5 @@
 #pragma once
-// Overset (Chimera) connectivity between moving blocks (numerics.md §10): donor search,
+// Overset (Chimera) connectivity between moving blocks (docs/numerics.md §10): donor search,
 // hole cutting, two fringe layers of receivers, orphans, and the donor -> receiver lists the
 // exchange interpolates from every pseudo-iteration (kernels/interp_K.hpp).
 //

@@ -1,6 +1,6 @@
 #pragma once
 // One pseudo-iteration of a multi-block overset solution as a oneTBB flow graph, built once and
-// replayed (../reference/xsimd-tbb.md D2): a node per block sweep (residual + LU-SGS + BCs), a
+// replayed (docs/overset.md, "The flow graph"): a node per block sweep (residual + LU-SGS + BCs), a
 // gather and a scatter node per donor -> receiver link, and a serial reduction node.
 //
 //   start ─► sweep_b ─┬─► gather_e (e: donor d → receiver r; after sweep_d: RAW)

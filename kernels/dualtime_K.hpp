@@ -1,5 +1,5 @@
 #pragma once
-// Dual time stepping (numerics.md §6): BDF2 physical-time term and the per-direction
+// Dual time stepping (docs/numerics.md §6): BDF2 physical-time term and the per-direction
 // spectral radii that set the local pseudo-time step and the LU-SGS diagonal.
 #include <cstddef>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Struct-of-arrays storage of one structured block: every variable is one contiguous,
 // 64-byte aligned array with two ghost layers on every face, i fastest, each i-line padded to a
-// multiple of 8 doubles so every line starts on a cache line (DESIGN.md "Field storage").
+// multiple of 8 doubles so every line starts on a cache line (docs/conventions.md "Precision and field storage").
 #include <array>
 #include <cstddef>
 #include <vector>

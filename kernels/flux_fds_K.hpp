@@ -1,6 +1,6 @@
 #pragma once
 // Inviscid flux of the artificial-compressibility system by flux-difference splitting
-// (Rogers & Kwak 1990), in scaled metrics S = ∇ξ/J and S_t = ξ_t/J (numerics.md §2-4):
+// (Rogers & Kwak 1990), in scaled metrics S = ∇ξ/J and S_t = ξ_t/J (docs/numerics.md §2-4):
 //   E(q) = [β S·u ,  u U + S_x p ,  v U + S_y p ,  w U + S_z p],   U = S_t + S·u
 // Face split ΔE±_{i+1/2} = ½(A ± |A|)(q_{i+1} − q_i) at the arithmetic mean state (exact Roe
 // property, §3.6) with |A| = α0 I + α1 A + α2 A² (Lagrange–Sylvester, §3.5): branch-free SIMD.
@@ -41,7 +41,7 @@ struct FdsParams {
   double entropy = 0.0;   // entropy fix on the shear eigenvalue U: |U| >= entropy·ρ(A)
 };
 
-// A x for the flux Jacobian A = [[0, β Sᵀ], [S, U I + u Sᵀ]] (numerics.md §3.2).
+// A x for the flux Jacobian A = [[0, β Sᵀ], [S, U I + u Sᵀ]] (docs/numerics.md §3.2).
 template <class V>
 inline void jac_apply(V beta, V sx, V sy, V sz, V U, V u, V v, V w,
                       V xp, V xu, V xv, V xw, V& yp, V& yu, V& yv, V& yw) {

@@ -1,5 +1,5 @@
 #pragma once
-// Trilinear interpolation of p, u, v, w from donor cells to overset receivers (numerics.md
+// Trilinear interpolation of p, u, v, w from donor cells to overset receivers (docs/numerics.md
 // §10.3): q_r = Σ_m w_m q(base_r + corner_m), m = 0..7 the cell corners. The donor search
 // precomputes, per receiver r, the storage index of the donor cell's base node and the eight
 // weights (stored SoA: w[m][r]); this kernel is a batch of gathers, one receiver per lane,

@@ -1,6 +1,6 @@
 #pragma once
 // LU-SGS implicit pseudo-time operator (Yoon & Jameson 1988; Yoon & Kwak 1991 for AC),
-// numerics.md §7.4, matrix-free:  (D + L) D⁻¹ (D + U) Δq = −R*
+// docs/numerics.md §7.4, matrix-free:  (D + L) D⁻¹ (D + U) Δq = −R*
 //   Ã±_d = ½(A_d ± r_d I),  r_d = ρ(A_d) + 2 J|S^d|²/Re   (evaluated at the neighbour node)
 //   D = (1 + 1/CFL) Σ_d r_d  [+ b0 (1/J)/Δt on the momentum rows]      (Δτ = CFL/(J Σ r))
 //   forward:  Δq*_i = D⁻¹ [ −R*_i + Σ_d Ã⁺_d Δq*_{i−1_d} ]
@@ -105,10 +105,10 @@ inline void lusgs_line_solve(int s, const LineCoeffs& c, Q4w dq, std::size_t n) 
 // The scalar split ½(A ± r I) puts ρ(A) = |h| + c on the diagonal of every field, so the
 // convected (vortical) fields, whose own eigenvalue is U, are relaxed as if they travelled at
 // the pseudo-sound speed: their pseudo-time step is (|U|/(|h|+c)) too small and convergence
-// slows with sqrt(β) (measured in numerics.md). The block form splits by eigenvalue sign,
+// slows with sqrt(β) (measured in docs/numerics.md). The block form splits by eigenvalue sign,
 //   Â±_d = ½(A_d ± |A_d|) ± ν_d I,   ν_d = ½(r_d − ρ_d) = J|S^d|²/Re   (viscous part of r_d)
 //   D   = Σ_d (|A_d| + 2ν_d I) + (1/CFL) Σ_d r_d I  [+ b0 (1/J)/Δt on the momentum rows]
-// which is the diagonal block of the first-order upwind Jacobian (numerics.md §7.1 with node
+// which is the diagonal block of the first-order upwind Jacobian (docs/numerics.md §7.1 with node
 // Jacobians, §7.4); D is a 4×4 block per node, inverted in the line coefficients.
 
 // |A| = α0 I + α1 A + α2 A² over the eigenvalues U, h ± c (Lagrange–Sylvester, §3.5), with the

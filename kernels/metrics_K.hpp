@@ -1,5 +1,5 @@
 #pragma once
-// Grid metrics in conservative (Thomas–Lombard) form, numerics.md §2.2: for (l, m, n) cyclic
+// Grid metrics in conservative (Thomas–Lombard) form, docs/numerics.md §2.2: for (l, m, n) cyclic
 // and component x (y, z by cyclic permutation x→y→z→x),
 //   (ξ^l_x / J) = δ_n( y_m z ) − δ_m( y_n z )     with y_m = δ_m y, δ = 2nd-order central
 // so the discrete identity Σ_l δ_l S^l = 0 holds to round-off (free-stream preservation).

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-motion update of a block (numerics.md §2.3): x = X0 + R x̂, S^d = R Ŝ^d (the metric
+// Rigid-motion update of a block (docs/numerics.md §2.3): x = X0 + R x̂, S^d = R Ŝ^d (the metric
 // vectors rotate, J is constant), grid velocity w = V0 + Ω × (x − X0) from the analytic motion,
 // S^d_t = −w·S^d.
 #include <cstddef>

@@ -1,5 +1,5 @@
 #pragma once
-// Viscous terms in Laplacian form (numerics.md §3.1, §5), second-order central:
+// Viscous terms in Laplacian form (docs/numerics.md §3.1, §5), second-order central:
 //   V(φ) = (1/Re) Σ_l Σ_m δ_l( a^{lm} δ_m φ ),   a^{lm} = g^{lm}/J = J S^l·S^m
 // diagonal terms compact with face coefficients ½(a_m + a_{m±1}), cross terms central of
 // central: ¼[a^{lm}_{+l}(φ_{+l+m} − φ_{+l−m}) − a^{lm}_{−l}(φ_{−l+m} − φ_{−l−m})].

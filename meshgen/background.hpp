@@ -1,5 +1,5 @@
 #pragma once
-// Stretched Cartesian background grid (numerics.md §11.6). Frame: axes parallel to the earth
+// Stretched Cartesian background grid (docs/numerics.md §11.6). Frame: axes parallel to the earth
 // frame (x forward, y right, z down), origin at the body's centre of mass; the grid only
 // translates with it. Unit: the mean chord c.
 // Per axis: a uniform core of spacing h0 over the near field [near_lo, near_hi] (the region

@@ -92,7 +92,7 @@ static std::array<double, 3> beta_moments(double p, double q, double a, double b
 Planform beta_planform(const BetaPlanformSpec& s) {
   const double r2 = s.r2_over_R;
   const double r1 = std::pow(r2 / 0.929, 1.0 / 0.732);   // Ellington 1984, r̂2 = 0.929 r̂1^0.732
-  // Start from the unshifted beta law (flight-dynamics.md §8.2), then Newton on (p, q).
+  // Start from the unshifted beta law (docs/flight.md §8.2), then Newton on (p, q).
   double k = r1 * (1 - r1) / (r2 * r2 - r1 * r1) - 1;
   if (!(k > 0)) throw std::invalid_argument("beta_planform: r2/R has no beta chord law");
   double p = r1 * k, q = (1 - r1) * k;

@@ -6,7 +6,7 @@
 // Built-in planforms of the model insects of Liang & Sun 2013, Table 2 (one wing):
 //   hawkmoth: R = 48.5 mm, c = 18.37 mm, S = 890.9 mm², r2/R = 0.51
 //   dronefly: R = 11.2 mm, c = 2.98 mm,  S = 33.34 mm², r2/R = 0.55
-// The outline is a shifted beta distribution of chord (flight-dynamics.md §8.2 after
+// The outline is a shifted beta distribution of chord (docs/flight.md §8.2 after
 // Ellington 1984, shifted so root and tip chords stay finite for the O-H grid):
 //   c(r̂)/c̄ = A (r̂ + a)^(p−1) (1 + b − r̂)^(q−1),  r̂ = x_w/R ∈ [0, 1],
 // with A, p, q solved so that ∫ĉ dr̂ = 1 (area), ∫r̂²ĉ dr̂ = (r2/R)² (second moment) and

@@ -190,7 +190,7 @@ struct Smoother {
   // Sorenson's wall control: the φ, ψ at the wall that make the equation hold there with the
   // target derivative r_η* = |r_η*| n̂ (direction and first-layer height), r_ηη eliminated by
   // the one-sided Taylor relation r_ηη = (8 r_1 − r_2 − 7 r_0)/2 − 3 r_η* and r_ξη from r_η*
-  // along the wall (numerics.md §11.3): [α r_ξ  γ r_η*](φ, ψ)ᵀ = −(α r_ξξ − 2β r_ξη + γ r_ηη).
+  // along the wall (docs/numerics.md §11.3): [α r_ξ  γ r_η*](φ, ψ)ᵀ = −(α r_ξξ − 2β r_ξη + γ r_ηη).
   // P, Q are their differences from the background control next to the wall.
   void update_control(Section& g, std::vector<double>& P, std::vector<double>& Q) const {
     const int n = g.n;

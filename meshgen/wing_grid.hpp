@@ -22,7 +22,7 @@
 // lines towards the outer boundary, points placed by arc length with the geometric layer law
 // of the first layer and the line's own length) and is then smoothed by the elliptic system
 //   α (r_ξξ + φ r_ξ) − 2β r_ξη + γ (r_ηη + ψ r_η) = 0
-// (numerics.md §11.1–11.3): background φ, ψ are those the algebraic grid satisfies exactly,
+// (docs/numerics.md §11.1–11.3): background φ, ψ are those the algebraic grid satisfies exactly,
 // filtered along i (keeps its layer distribution, removes its kinks), plus wall terms
 // decaying as e^{−a j}, driven each iteration towards the values that make the wall lines
 // orthogonal with the prescribed first-layer height (Sorenson/GRAPE control). Finally the

@@ -177,7 +177,7 @@ int run_overset(OversetCase oc, const RunSetup& setup) {
     v.push_back(double(total));
     return v;
   };
-  // Restart (DESIGN.md "Lessons"): the time level, then the grids moved to its time and the
+  // Restart (docs/conventions.md "Lessons"): the time level, then the grids moved to its time and the
   // connectivity rebuilt (the same donors as the continuous run: their choice is a total
   // order, independent of warm-start hints), then the fields.
   CheckpointMeta start;

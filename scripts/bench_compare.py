@@ -6,7 +6,7 @@
 For each benchmark in both files it takes the median aggregate (or the single run) and
 compares the figure that matters: the `ns_per_point` counter when the benchmark has one,
 else the real time. Counters whose name holds "iterations" (pseudo-iterations per physical
-step, DESIGN.md "Lessons") are compared too: more of them is a regression even when each
+step, docs/conventions.md "Lessons") are compared too: more of them is a regression even when each
 iteration got faster. Prints new/baseline ratios; with --fail exits 1 when any figure grew
 by more than the threshold. The machines are noisy: a ratio between two runs on a shared host
 can move by 20-40 %; compare runs made back to back on a quiet machine, or instruction counts

@@ -1,4 +1,4 @@
-// The command-line contract (DESIGN.md): exit 0 on success, 2 on bad input with the file and
+// The command-line contract (docs/conventions.md): exit 0 on success, 2 on bad input with the file and
 // key in the message, and the outputs in --out.
 #include <cstdio>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-// The flight commands end to end (build/flapsim): outputs with the DESIGN.md names, trimmed.toml
+// The flight commands end to end (build/flapsim): outputs with the docs/conventions.md names, trimmed.toml
 // flown by `flapsim run`, and the exit codes for bad input (2) and a failed trim (1).
 #include <gtest/gtest.h>
 
@@ -98,7 +98,7 @@ TEST(FlightCommands, TrimThatDoesNotConvergeExitsOneWithItsResidualHistory) {
   EXPECT_EQ(s.find("trim")->find("converged")->dump(), "false\n");
 }
 
-// DESIGN.md: a restart equals a continuous run, bit for bit. 2 wingbeats, then --restart to 4,
+// docs/conventions.md "Lessons": a restart equals a continuous run, bit for bit. 2 wingbeats, then --restart to 4,
 // against 4 in one go: the histories are the same file.
 TEST(FlightCommands, RestartEqualsAContinuousRunBitForBit) {
   auto body = [&](int wb) {

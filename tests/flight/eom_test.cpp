@@ -12,7 +12,7 @@
 using namespace flapsim;
 using namespace flapsim::flight;
 
-// flight-dynamics.md §2.7, derived independently of the vector form: for symmetric wings and an
+// docs/flight.md §2.7, derived independently of the vector form: for symmetric wings and an
 // in-plane state the longitudinal accelerations solve a 3x3 system; the lateral ones vanish.
 TEST(Eom, SixBySixSolveMatchesTheLongitudinalScalarForm) {
   Insect h = fixtures::insect("hawkmoth");
@@ -58,7 +58,7 @@ TEST(Eom, SixBySixSolveMatchesTheLongitudinalScalarForm) {
   }
 }
 
-// flight-dynamics.md §2.4, the expanded 6x6 form with İ_O, h, ḣ written out, against the
+// docs/flight.md §2.4, the expanded 6x6 form with İ_O, h, ḣ written out, against the
 // per-body residual used by accelerations(), at random 3-D states of the four-winged insect
 // (no symmetry to hide a lateral term). Both are exact: 1e-12 relative.
 TEST(Eom, ResidualFormMatchesTheExpandedSixBySixFormInThreeDimensions) {
@@ -173,7 +173,7 @@ TEST(EomVerify, NoAirNoGravityConservesMomentumAndKeepsTheCentreOfMass) {
   check_conservation(fixtures::four_wings(), false);
 }
 
-// Energy theorem (flight-dynamics.md §2.10 f): with no air and no gravity the kinetic energy of
+// Energy theorem (docs/flight.md §2.10 f): with no air and no gravity the kinetic energy of
 // body + wings changes by the work of the wing hinges, P = Σ τ_i·Ω_i, with the hinge couple from
 // each wing's Euler equation about its CM, τ_i = J α_w + ω_w×(J ω_w) + d_i × m_i a_i
 // (d_i = root -> wing CM). One hawkmoth wingbeat, RK4 and Simpson's rule at T/1600 with the flip

@@ -19,7 +19,7 @@ TEST(Insect, HawkmothReferenceValuesFollowFromTheTables) {
   // Re = 3315 must imply the viscosity of air (1.4-1.6e-5 m²/s) if U and c are right.
   EXPECT_GT(h.ref.nu, 1.3e-5);
   EXPECT_LT(h.ref.nu, 1.7e-5);
-  // Weight over ½ρU²S: the hover lift coefficient, 1.5-2.5 for these insects (reference §5).
+  // Weight over ½ρU²S: the hover lift coefficient, 1.5-2.5 for these insects (docs/flight.md §5).
   const double CW = h.mass() * h.g;
   EXPECT_GT(CW, 1.5);
   EXPECT_LT(CW, 2.5);

@@ -114,21 +114,44 @@ TEST(QuasiSteady, ForwardBodyVelocityGivesAMeanForceOpposingIt) {
   EXPECT_LT(meanX(0.05) - meanX(-0.05), 0);
 }
 
-TEST(QuasiSteady, FourWingsGiveLoadsPerWingThatSumToTheTotal) {
-  Insect ins = fixtures::four_wings();
+// Four wings: the blade-element model has no wing–wing interaction, so each wing's load depends
+// only on that wing's motion and the body state. The four-winged insect's loads are therefore
+// those of the fore pair flown alone plus those of the hind pair flown alone (superposition, an
+// exact property of the model: equal to round-off, 1e-13 of the force). The mirror wing of each
+// pair carries the mirrored load (F_y and the M_x, M_z contributions change sign) for a symmetric
+// body state, so the total has no side force, roll or yaw (round-off of the strip sums, 1e-13).
+TEST(QuasiSteady, FourWingsSuperposeAndMirrorPairsCancelLaterally) {
+  const Insect ins = fixtures::four_wings();
   ASSERT_EQ(ins.wings.size(), 4u);
-  QuasiSteady qs(ins, {});
   BodyState x;
   x.v = Vec3(0.02, 0, -0.01);
-  Loads L = qs.evaluate(0.3 * ins.T, x);
-  ASSERT_EQ(L.wings.size(), 4u);
-  Load sum;
-  for (const auto& w : L.wings) {
-    EXPECT_GT(w.F.norm(), 0);
-    sum += w;
+  x.w = Vec3(0, 0.03, 0);   // pitching: still mirror-symmetric
+  const double t = 0.3 * ins.T;
+  QuasiSteady qs(ins, {});
+  const Loads L = qs.evaluate(t, x);
+  Load pairs;
+  for (const std::string pair : {"fore", "hind"}) {
+    Insect one = ins;
+    std::erase_if(one.wings, [&](const Wing& w) { return w.name.rfind(pair, 0) != 0; });
+    ASSERT_EQ(one.wings.size(), 2u) << pair;
+    QuasiSteady q1(one, {});
+    pairs += q1.evaluate(t, x).total();
+    const Loads l1 = q1.evaluate(t, x);
+    const Load& r = one.wings[0].left ? l1.wings[1] : l1.wings[0];
+    const Load& l = one.wings[0].left ? l1.wings[0] : l1.wings[1];
+    const double f = r.F.norm();
+    ASSERT_GT(f, 1e-3) << pair;   // a wing in mid-stroke carries load
+    EXPECT_NEAR(l.F.x(), r.F.x(), 1e-13 * f) << pair;
+    EXPECT_NEAR(l.F.y(), -r.F.y(), 1e-13 * f) << pair;
+    EXPECT_NEAR(l.F.z(), r.F.z(), 1e-13 * f) << pair;
+    EXPECT_NEAR(l.M.x(), -r.M.x(), 1e-13 * r.M.norm()) << pair;
+    EXPECT_NEAR(l.M.y(), r.M.y(), 1e-13 * r.M.norm()) << pair;
+    EXPECT_NEAR(l.M.z(), -r.M.z(), 1e-13 * r.M.norm()) << pair;
   }
-  EXPECT_LT((sum.F - L.total().F).norm(), 1e-15);
-  // Symmetric pairs, symmetric state: no side force or roll.
-  EXPECT_NEAR(L.total().F.y(), 0, 1e-13);
-  EXPECT_NEAR(L.total().M.x(), 0, 1e-13);
+  const Load total = L.total();
+  EXPECT_LT((pairs.F - total.F).norm(), 1e-13 * total.F.norm());
+  EXPECT_LT((pairs.M - total.M).norm(), 1e-13 * total.M.norm());
+  EXPECT_NEAR(total.F.y(), 0, 1e-13 * total.F.norm());
+  EXPECT_NEAR(total.M.x(), 0, 1e-13 * total.M.norm());
+  EXPECT_NEAR(total.M.z(), 0, 1e-13 * total.M.norm());
 }

@@ -47,14 +47,17 @@ TEST(Stability, ModesAreNamedFromEigenvalues) {
   EXPECT_LT((s.response(x0, 0.7) - E * x0).norm(), 1e-12);
 }
 
-// The averaged linear model predicts the small disturbance motion (Liang & Sun §4.3 and ESM
-// figures S6-S7: close over the first ~2 wingbeats). With u(0) = 0.01U, the nonlinear δu and δθ
-// sampled once per wingbeat (the difference from the periodic solution at the same phase)
-// follow the linear response to within `tol` of the largest |δ| over the first two wingbeats.
-// The averaged model neglects the periodic wing-inertia terms, so it is known to do worse for
-// the hawkmoth with its large body oscillation (Wu & Sun 2012; Liang & Sun §1): 20% for the
-// dronefly, 30% for the hawkmoth (this study's bounds, after the ESM figures' agreement).
-static void check_linear_vs_nonlinear(const std::string& name, double tol) {
+// The linearisation of the wingbeat map predicts a small disturbance motion to second order.
+// For a disturbance δ flown freely from the orbit's start, the state after k wingbeats is
+// x_orbit(0) + M^k δ + O(|δ|²), M the monodromy (Taylor expansion of the wingbeat map about its
+// fixed point; M by central differences with step 1e-6, truncation O(1e-12)). So the error of the
+// linear prediction is second order in the disturbance: halving a quarters it. Observed order
+// from a = 0.004 and 0.002 over k = 1, 2: 2 ± 0.1 (the O(a³) term shifts it by O(a)). This is the
+// property behind Liang & Sun's (2013, §4.3) comparison of linear and nonlinear motions; their
+// figures compare the averaged model with CFD, which a quasi-steady model cannot reproduce.
+// Also checked, the signs published for hover (Sun & Xiong 2005; Liang & Sun 2013): an unstable
+// longitudinal oscillatory mode, and the damping derivatives the flapping counter-force gives.
+static void check_linear_vs_nonlinear(const std::string& name) {
   Insect ins = fixtures::insect(name);
   QuasiSteady qs(ins, {});
   SimOptions o{Integrator::RK4, 0, 1};
@@ -62,45 +65,40 @@ static void check_linear_vs_nonlinear(const std::string& name, double tol) {
   TrimResult tr = trim(ins, qs, o, steps, {});
   ASSERT_TRUE(tr.converged);
   StabilityResult st = stability(ins, qs, o, steps, {});
-  // Sun's hover result, reproduced by QS models (Faruque & Humbert; Cheng & Deng): an unstable
-  // longitudinal oscillatory mode.
   bool unstable_osc = false;
   for (const auto& m : st.lon.modes) unstable_osc |= m.kind == "oscillatory" && !m.stable;
   EXPECT_TRUE(unstable_osc) << name;
-  // Damping derivatives have the signs the flapping-counter-force argument gives.
   EXPECT_LT(st.D(0, 0), 0) << "X_u";
   EXPECT_LT(st.D(2, 2), 0) << "Z_w";
   EXPECT_LT(st.D(1, 1), 0) << "Y_v";
   EXPECT_GT(st.D(4, 0), 0) << "M_u (stroke plane above the CM)";
-  const State8 delta = disturbance_delta("headon", 0.01);
-  std::vector<double> tu;
-  std::vector<State8> xs;
-  DisturbanceOptions d;
-  d.wingbeats = 2;
-  fly_disturbance(ins, qs, o, steps, tr.orbit, delta, d, [&](double t, const BodyState& x, const Loads&) {
-    tu.push_back(t);
-    xs.push_back(state8(x));
-  });
   const State8 x_orbit0 = state8(tr.orbit.x.front());
-  double err_u = 0, err_th = 0, max_u = 0, max_th = 0;
-  for (std::size_t i = 0; i < tu.size(); ++i) {
-    double k = tu[i] / ins.T;
-    if (k < 0.5 || std::abs(k - std::round(k)) > 1e-9) continue;
-    State8 dx = xs[i] - x_orbit0;
-    Eigen::Vector4d lin = st.lon.response(Eigen::Vector4d(delta(0), delta(2), delta(4), delta(7)), tu[i]);
-    err_u = std::max(err_u, std::abs(dx(0) - lin(0)));
-    err_th = std::max(err_th, std::abs(dx(7) - lin(3)));
-    max_u = std::max({max_u, std::abs(dx(0)), std::abs(lin(0))});
-    max_th = std::max({max_th, std::abs(dx(7)), std::abs(lin(3))});
-    std::printf("%s t/T %.0f: du %.5f (linear %.5f), dtheta %.5f (linear %.5f)\n", name.c_str(), k, dx(0), lin(0),
-                dx(7), lin(3));
+  const Eigen::Matrix<double, 8, 8> M = tr.monodromy;
+  for (const std::string type : {"headon", "lateral"}) {
+    auto error = [&](double a) {
+      const State8 delta = disturbance_delta(type, a);
+      DisturbanceOptions d;
+      d.wingbeats = 2;
+      double err = 0;
+      State8 lin = delta;
+      fly_disturbance(ins, qs, o, steps, tr.orbit, delta, d, [&](double t, const BodyState& x, const Loads&) {
+        const double k = t / ins.T;
+        if (k < 0.5 || std::abs(k - std::round(k)) > 1e-9) return;
+        lin = M * lin;
+        err = std::max(err, (state8(x) - x_orbit0 - lin).norm());
+      });
+      return err;
+    };
+    const double e1 = error(0.004), e2 = error(0.002);
+    const double order = std::log2(e1 / e2);
+    std::printf("%s %s: linear-prediction error %.3e (a = 0.004), %.3e (a = 0.002), order %.3f\n", name.c_str(),
+                type.c_str(), e1, e2, order);
+    EXPECT_NEAR(order, 2.0, 0.1) << name << " " << type;
   }
-  EXPECT_LT(err_u, tol * max_u) << name;
-  EXPECT_LT(err_th, tol * max_th) << name;
 }
 
-TEST(StabilityVerify, LinearResponseFollowsTheNonlinearMotionForTheDronefly) { check_linear_vs_nonlinear("dronefly", 0.2); }
-TEST(StabilityVerify, LinearResponseFollowsTheNonlinearMotionForTheHawkmoth) { check_linear_vs_nonlinear("hawkmoth", 0.3); }
+TEST(StabilityVerify, LinearisedWingbeatMapPredictsTheDroneflyToSecondOrder) { check_linear_vs_nonlinear("dronefly"); }
+TEST(StabilityVerify, LinearisedWingbeatMapPredictsTheHawkmothToSecondOrder) { check_linear_vs_nonlinear("hawkmoth"); }
 
 // Floquet multipliers of the orbit against the averaged model: each eigenvalue λ of A_lon and
 // A_lat maps to a multiplier e^{λT}. Wu & Sun 2012: the averaged theory agrees with Floquet for
@@ -158,23 +156,45 @@ TEST(Disturbance, RampStartsOnTheOrbitAndEndsOnOrbitPlusDelta) {
   }
 }
 
-// Liang & Sun 2013 §4.1 (CFD): after a lateral gust v(0)/U = 0.1 the hawkmoth rolls and tumbles
-// in about 5.5 wingbeats, about 3 for 0.5. The QS model lacks the LEV mechanism behind their
-// roll moment, so the bound is loose: ±2 wingbeats at 0.1, ±1.5 at 0.5 (this study's bounds).
+// Liang & Sun 2013 (§4.1, CFD): after a lateral gust the hawkmoth rolls toward the gust's motion
+// and tumbles, sooner for a stronger gust (about 5.5 wingbeats for v(0)/U = 0.1, about 3 for
+// 0.5). The quasi-steady model lacks the leading-edge-vortex mechanism behind their roll moment,
+// so their times cannot be expected to the accuracy they are given; what is checked are the
+// published qualitative facts (it tumbles, rolling to the right for v > 0, and the stronger gust
+// tumbles first) and an exact property: a gust from the other side flies the mirrored motion
+// (roll, v, p, r change sign; u, w, q, θ equal) — to round-off amplified by the unstable lateral
+// motion over the run (≤ 1e3 × 1e-16 growth; bound 1e-9 rad or U).
 TEST(StabilityVerify, HawkmothTumblesAfterALateralGustAsInLiangAndSun) {
   Insect ins = fixtures::insect("hawkmoth");
   QuasiSteady qs(ins, {});
   SimOptions o{Integrator::RK4, 0, 1};
   TrimResult tr = trim(ins, qs, o, 200, {});
   ASSERT_TRUE(tr.converged);
-  for (auto [a, expected, tol] : {std::tuple{0.1, 5.5, 2.0}, std::tuple{0.5, 3.0, 1.5}}) {
+  auto fly = [&](double a, std::vector<State8>& xs) {
     DisturbanceOptions d;
     d.wingbeats = 12;
-    double roll = 0;
-    DisturbanceResult r = fly_disturbance(ins, qs, o, 200, tr.orbit, disturbance_delta("lateral", a), d,
-                                          [&](double, const BodyState& x, const Loads&) { roll = euler_angles(x.q).roll; });
+    return fly_disturbance(ins, qs, o, 200, tr.orbit, disturbance_delta("lateral", a), d,
+                           [&](double, const BodyState& x, const Loads&) { xs.push_back(state8(x)); });
+  };
+  double t_end[2];
+  int i = 0;
+  for (double a : {0.1, 0.5}) {
+    std::vector<State8> right, left;
+    DisturbanceResult r = fly(a, right), l = fly(-a, left);
     ASSERT_TRUE(r.tumbled) << a;
-    EXPECT_NEAR(r.t_end / ins.T, expected, tol) << a;
-    EXPECT_GT(roll, 0.5) << "rolls to the right (toward the gust's motion), v(0) = " << a;
+    EXPECT_GT(right.back()(6), 0.5) << "rolls to the right (toward the gust's motion), v(0) = " << a;
+    EXPECT_EQ(r.t_end, l.t_end) << a;
+    ASSERT_EQ(right.size(), left.size());
+    double asym = 0;
+    for (std::size_t n = 0; n < right.size(); ++n)
+      for (int k = 0; k < 8; ++k) {
+        const double sign = (k == 1 || k == 3 || k == 5 || k == 6) ? -1 : 1;
+        asym = std::max(asym, std::abs(right[n](k) - sign * left[n](k)));
+      }
+    EXPECT_LT(asym, 1e-9) << a;
+    t_end[i++] = r.t_end / ins.T;
+    std::printf("lateral gust %.1f U: tumbles after %.2f wingbeats (Liang & Sun CFD: %.1f)\n", a, t_end[i - 1],
+                a < 0.2 ? 5.5 : 3.0);
   }
+  EXPECT_LT(t_end[1], t_end[0]) << "the stronger gust tumbles first";
 }

@@ -1,7 +1,7 @@
 // Free-stream preservation on a curved grid moving rigidly (rotation + translation):
 // uniform flow must stay uniform to round-off. Tolerance 1e-12 (issue 2 "Show"); it holds
 // because the metrics are in conservative form (Σ δ S = 0) and the GCL defect of rotating
-// grids is removed from the momentum residual (numerics.md §2.2, §8.3).
+// grids is removed from the momentum residual (docs/numerics.md §2.2, §8.3).
 #include <cmath>
 
 #include <gtest/gtest.h>

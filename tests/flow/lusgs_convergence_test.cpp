@@ -54,7 +54,7 @@ TEST(LusgsConvergence, Cavity33Re100BlockSplitWithin1000Iterations) {
   EXPECT_LE(st.rep.iterations, 1000);
 }
 
-// Only the right-hand side defines the converged state (numerics.md §6.2): both splits stop at
+// Only the right-hand side defines the converged state (docs/numerics.md §6.2): both splits stop at
 // a 1e-7 momentum residual drop and |∇·u| ≤ 1e-6, so they may differ by about the remaining
 // error of the iteration (measured 9e-8 in u, 1.1e-6 in p): bounds ten times that, far below
 // the 1e-2 of the Ghia comparison and far above round-off.
@@ -98,7 +98,7 @@ TEST(LusgsConvergence, SweepsResultIndependentOfThreadCount) {
 }
 
 // One physical step (BDF2, Δt = 0.02) of the BM_PhysicalStep flow on 32³: a curved clustered box,
-// moving lid and wall, far field, Re 1000, β = 100 (the unsteady choice, numerics.md "Choice of
+// moving lid and wall, far field, Re 1000, β = 100 (the unsteady choice, docs/numerics.md "Choice of
 // β"), stopping at a 1e-3 momentum drop and max|∇·u| ≤ 1e-3. Measured 16–19 pseudo-iterations
 // per step over 4 steps; the scalar split does not converge within 50 (its momentum diagonal
 // carries the pseudo-sound speed sqrt(β)|S|, which slows the vortical fields).

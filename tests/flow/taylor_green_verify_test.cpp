@@ -1,6 +1,6 @@
 // 2-D Taylor–Green vortex (periodic [0, 2π]², Re = 100), a thin periodic 3-D slab.
 // Exact: u = cos x sin y e^(−2νt), v = −sin x cos y e^(−2νt), p = −¼(cos 2x + cos 2y) e^(−4νt),
-// kinetic energy ∝ e^(−4νt) (validation.md). Tolerances (issue 2 "Show"): BDF2 observed
+// kinetic energy ∝ e^(−4νt) (Taylor & Green 1937). Tolerances (issue 2 "Show"): BDF2 observed
 // temporal order >= 1.9 (from three step sizes, by differences so the spatial error cancels);
 // kinetic energy within 0.5% of exact on the finest step.
 #include <cmath>
@@ -34,7 +34,7 @@ TgRun run(int n, double dt, double T, double re) {
   // β = 100: with the upwind dissipation of the pseudo-acoustic waves, small β reduces the
   // observed BDF2 order (measured: β = 1 → 1.32, β = 10 → 1.72, β = 100 → 1.98 on this
   // problem; with κ = 1, no upwind dissipation, it is 2.00 for any β). Larger β as Δt shrinks
-  // is also McHugh & Ramshaw's (1995) advice for dual time (numerics.md §6.5).
+  // is also McHugh & Ramshaw's (1995) advice for dual time (docs/numerics.md §6.5).
   prm.beta = 100;
   FlowSolver s(std::move(b), prm, FarState{}, PrescribedMotion{}, 2);
   s.set_field([](double x, double y, double) {

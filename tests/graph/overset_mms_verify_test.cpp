@@ -3,7 +3,7 @@
 // layers are receivers interpolated from the background every pseudo-iteration.
 // Tolerance (issue 5 "Show"): observed L2 order >= 1.8 on the field nodes of both blocks,
 // from the two finer of three grid pairs. Design order 2: the scheme is 2nd order at
-// boundaries and trilinear interpolation is 2nd order (numerics.md §10.3).
+// boundaries and trilinear interpolation is 2nd order (docs/numerics.md §10.3).
 #include <cmath>
 #include <cstdio>
 

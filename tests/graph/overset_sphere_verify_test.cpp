@@ -9,7 +9,7 @@
 //       diameter): connectivity rebuilt every step as the sphere crosses the background's
 //       cells, static far field. (An impulsive start would need tens of D/U to settle,
 //       docs/overset.md.)
-// Tolerances: Cd within 2 % of 1.09 (issue 5; ../shared/reference/validation.md: 1.087 from the
+// Tolerances: Cd within 2 % of 1.09 (issue 5; 1.087 from the
 // standard drag curve of Clift, Grace & Weber 1978, ≈ 1.10 computed by Johnson & Patel 1999);
 // lift |Cl| <= 1e-3 (axisymmetric flow); no orphans. Recirculation length L/D = 0.88 (Johnson
 // & Patel 1999, as quoted in issue 5) within 10 %: the wake closure is sampled on the axis in

@@ -41,7 +41,7 @@ MultiBlockSetup moving_pair(int threads) {
 
 // Free-stream preservation across moving overset grids: uniform flow stays uniform to
 // round-off: <= 1e-10 (issue 5 "Show"). It holds because each block preserves it (conservative
-// metrics + GCL correction, numerics.md §8.3) and trilinear interpolation reproduces a
+// metrics + GCL correction, docs/numerics.md §8.3) and trilinear interpolation reproduces a
 // constant exactly (the weights sum to one).
 TEST(OversetVerify, FreeStreamPreservedWithRotatingTranslatingBodyGridInBackground) {
   MultiBlockSolver s(moving_pair(2));

@@ -1,5 +1,5 @@
 // Trilinear interpolation kernel (kernels/interp_K.hpp): the SIMD batch equals its scalar twin
-// to <= 1e-12 relative (DESIGN.md), and it reproduces every trilinear field of the index
+// to <= 1e-12 relative (docs/conventions.md), and it reproduces every trilinear field of the index
 // coordinates exactly (to round-off, 1e-13 absolute here) - linear fields in particular.
 #include <cmath>
 #include <random>

@@ -1,5 +1,5 @@
 // Block LU-SGS kernels (kernels/lusgs_K.hpp): the SIMD kernels against their scalar twins on
-// random smooth data (≤ 1e-12 relative, as every kernel: DESIGN.md, issue 2), the Jacobian split
+// random smooth data (≤ 1e-12 relative, as every kernel: docs/conventions.md, issue 2), the Jacobian split
 // against the right-hand side's |A| (flux_fds_face, itself checked against the
 // eigen-decomposition in SimdTwins), and the 4×4 inverse.
 #include <cmath>

@@ -1,5 +1,5 @@
 // Every SIMD kernel against its scalar twin (the same template instantiated with doubles) on
-// random smooth data: agreement to <= 1e-12 relative (DESIGN.md; issue 2 "Show"), for the
+// random smooth data: agreement to <= 1e-12 relative (docs/conventions.md; issue 2 "Show"), for the
 // build's architecture and for AVX2+FMA where the build flags allow it.
 #include <cmath>
 #include <random>
@@ -155,7 +155,7 @@ TEST(SimdTwins, Avx2FmaMatchesScalarTwin) { check_all<arch_avx2>(); }
 
 TEST(SimdTwins, SylvesterAbsMatchesEigenDecomposition) {
   // |A| Δq from the Lagrange–Sylvester form equals R|Λ|R⁻¹Δq built from the eigenvectors of
-  // numerics.md §3.4 (static grid, unit normal): checks flux_fds_face's dissipation.
+  // docs/numerics.md §3.4 (static grid, unit normal): checks flux_fds_face's dissipation.
   const double beta = 7.0, nx = 0.6, ny = -0.48, nz = 0.64;   // |n| = 1
   const double u = 0.3, v = -0.2, w = 0.5, p = 0.1;
   const double dq[4] = {0.01, -0.02, 0.03, 0.015};

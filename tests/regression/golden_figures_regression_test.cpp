@@ -3,7 +3,7 @@
 // Not a verification (the verify tests compare with analytic and published values): a change
 // here means the numerics changed. Checks: "equal" within a relative tolerance (results: any
 // scheme or solver change moves them far beyond round-off between machines, ~1e-10), and
-// "at_most" (cost figures: iterations to converge, pseudo-iterations per step — DESIGN.md
+// "at_most" (cost figures: iterations to converge, pseudo-iterations per step — docs/conventions.md
 // "Lessons": more of them is a regression even if each got faster). After an intended change,
 // rerun with FLAPSIM_GOLDEN_UPDATE=1 to write the new values and commit them with the change.
 #include <cmath>
