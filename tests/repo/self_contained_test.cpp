@@ -107,15 +107,15 @@ TEST(SelfContained, ScanNamesFileAndLineOfEachKindOfOffence) {
   fs::create_directories(root / "docs");
   std::ofstream(root / "docs" / "docs/numerics.md") << "# ok\nSee docs/numerics.md and README.md.\n";
   std::ofstream(root / "README.md") << "fine\n";
-  std::ofstream(root / "a.cpp") << "// fine\n// see ../" "shared/reference/x\n";
+  std::ofstream(root / "a.cpp") << "// fine\n// see ../" "shar" "ed/reference/x\n";
   std::ofstream(root / "b.toml") << "# /wo" "rk/main/cases\n";
-  std::ofstream(root / "c.md") << "Liang & Sun (seed 00" "2)\n";
+  std::ofstream(root / "c.txt") << "Liang & Sun (seed 00" "2)\n";
   std::ofstream(root / "d.hpp") << "// flight-dynamics" ".md §2.5\n";
   const auto v = violations(root);
   fs::remove_all(root);
   ASSERT_EQ(v.size(), 4u);
   EXPECT_EQ(v[0].rfind("a.cpp:2:", 0), 0u) << v[0];
   EXPECT_EQ(v[1].rfind("b.toml:1:", 0), 0u) << v[1];
-  EXPECT_EQ(v[2].rfind("c.md:1:", 0), 0u) << v[2];
+  EXPECT_EQ(v[2].rfind("c.txt:1:", 0), 0u) << v[2];
   EXPECT_EQ(v[3].rfind("d.hpp:1:", 0), 0u) << v[3];
 }
