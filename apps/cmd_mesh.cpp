@@ -1,6 +1,7 @@
 // `flapsim mesh CASE.toml [--out DIR]`: builds the grid system of the case's [mesh] tables and
-// writes OUT/grids/ (grid.xyz Plot3D, <block>.vts, grid.vtm, quality.json, planform.csv) and
-// OUT/summary.json.
+// writes OUT/grids/ (grid.xyz Plot3D, <block>.vts with the quality arrays of meshgen/quality.hpp
+// QualityFields: cell data jacobian, skew_deg, point data stretching_ratio [i, j, k]; grid.vtm,
+// quality.json, planform.csv) and OUT/summary.json.
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -54,9 +55,12 @@ int run_mesh(const std::string& case_file, const std::string& out_opt) {
   bool converged = true;
   for (const auto& b : sys.blocks) {
     ptrs.push_back(&b.grid);
-    write_vts(grids / (b.grid.name + ".vts"), b.grid.dims(), b.grid.x, b.grid.y, b.grid.z, {});
+    meshgen::QualityFields qf;
+    meshgen::Quality q = meshgen::measure(b.grid, b.wall, &qf);
+    write_vts(grids / (b.grid.name + ".vts"), b.grid.dims(), b.grid.x, b.grid.y, b.grid.z,
+              {{"stretching_ratio", 3, std::move(qf.stretching)}},
+              {{"jacobian", 1, std::move(qf.jacobian)}, {"skew_deg", 1, std::move(qf.skew_deg)}});
     vtm.emplace_back(b.grid.name, b.grid.name + ".vts");
-    meshgen::Quality q = meshgen::measure(b.grid, b.wall);
     blocks.push_back(meshgen::quality_json(b.grid.name, q, b.planform));
     Json sb = Json::object();
     sb["name"] = b.grid.name;

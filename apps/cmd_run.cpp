@@ -1,22 +1,52 @@
 // `flapsim run CASE.toml [--out DIR] [--threads N] [--restart DIR]`
+#include <cstdio>
+
 #include "apps/command.hpp"
 #include "apps/run_kinds.hpp"
+#include "flight/flight_case.hpp"
+#include "run/flow_run.hpp"
+#include "run/overset_case.hpp"
 
 namespace flapsim::app {
 
-std::vector<RunKind>& run_kinds() {
-  static std::vector<RunKind> k;
-  return k;
+namespace {
+
+run::RunSetup run_setup(const Case& c, const RunOptions& o, const std::string& name) {
+  run::RunSetup rs;
+  rs.out = out_dir(o.out, name);
+  rs.threads = o.threads;
+  rs.restart = o.restart;
+  rs.header = summary_header("run", c.file(), o.threads);
+  return rs;
 }
 
-RunKindRegistration::RunKindRegistration(RunKind k) { run_kinds().push_back(std::move(k)); }
+int report(int code, const run::RunSetup& rs) {
+  std::printf("results: %s (summary.json, history.csv, fields/, probes/)\n", rs.out.c_str());
+  return code;
+}
 
+}  // namespace
+
+// The kind of a case, decided here only, by its tables: [[block]] tables make an overset case
+// (which has a [flow] table too), else a [flow] table a single-block flow case, else a
+// [flight] table a flight case of its [aero] model.
 int run_case(Case& c, const RunOptions& o) {
-  for (auto& k : run_kinds())
-    if (k.accepts(c)) return k.run(c, o);
-  std::string kinds;
-  for (auto& k : run_kinds()) kinds += (kinds.empty() ? "" : ", ") + k.name;
-  throw InputError(c.file(), "", "a case of a known kind (" + kinds + ")");
+  if (run::is_overset_case(c)) {
+    run::OversetCase oc = run::read_overset_case(c);
+    const run::RunSetup rs = run_setup(c, o, oc.name);
+    return report(run::run_overset(std::move(oc), rs), rs);
+  }
+  if (run::is_flow_case(c)) {
+    const run::FlowCase fc = run::read_flow_case(c);
+    const run::RunSetup rs = run_setup(c, o, fc.name);
+    return report(run::run_flow(fc, rs), rs);
+  }
+  std::string model;
+  if (flight::is_flight_case(c, &model)) {
+    if (model == "quasi-steady") return run_flight(c, o);
+    throw InputError(c.file(), "aero.model", "\"quasi-steady\" (the aerodynamic model flapsim run has)", model);
+  }
+  throw InputError(c.file(), "", "a case of a known kind: [[block]] tables (overset), a [flow] table (flow) or a [flight] table (flight)");
 }
 
 static Registration reg("run", "Run a case (flow, or flight with its aerodynamic model)", [](CLI::App& sub) {

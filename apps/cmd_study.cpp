@@ -68,11 +68,7 @@ std::vector<int> parse_levels(const std::string& opt, int n, const std::string& 
   return out;
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string fmt(double v) { return format_number(v, "%.6g"); }
 
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 

@@ -17,7 +17,7 @@ namespace flapsim::app {
 
 using namespace flight;
 
-static int run_flight(Case& /*probe*/, const RunOptions& opt) {
+int run_flight(Case& /*probe*/, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   auto setup = open_flight_case(opt.case_file);
   FlightSetup& s = *setup;
@@ -150,7 +150,7 @@ static int run_flight(Case& /*probe*/, const RunOptions& opt) {
       m[k] = v;
     res["mean_last_wingbeat"] = m;
   }
-  j["result"] = res;
+  j["results"] = res;
   j["history_rows"] = rows;
   j["steps_per_wingbeat"] = fc.steps;
   j["dt"] = fc.sim.dt;
@@ -160,12 +160,5 @@ static int run_flight(Case& /*probe*/, const RunOptions& opt) {
   std::printf("%s\n%s\n", (out / "summary.json").c_str(), (out / "history.csv").c_str());
   return 0;
 }
-
-static RunKindRegistration kind({"flight-quasi-steady",
-                                 [](const Case& c) {
-                                   std::string model;
-                                   return is_flight_case(c, &model) && model == "quasi-steady";
-                                 },
-                                 run_flight});
 
 }  // namespace flapsim::app

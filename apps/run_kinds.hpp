@@ -1,8 +1,7 @@
 #pragma once
-// `flapsim run` serves several kinds of case (a flow case, a flight case with a quasi-steady
-// or CFD aerodynamic model, ...). Each kind registers itself with a predicate on the case;
-// the first that accepts the case runs it.
-#include <functional>
+// `flapsim run` serves several kinds of case (a flow case, an overset case, a flight case with
+// its aerodynamic model). run_case (apps/cmd_run.cpp) decides the kind from the case, in one
+// place, and runs it.
 #include <string>
 
 #include "common/case.hpp"
@@ -16,20 +15,11 @@ struct RunOptions {
   std::string restart;    // --restart DIR (empty: none)
 };
 
-struct RunKind {
-  std::string name;
-  std::function<bool(const Case&)> accepts;   // must not mark keys as used
-  std::function<int(Case&, const RunOptions&)> run;
-};
-
-struct RunKindRegistration {
-  explicit RunKindRegistration(RunKind k);
-};
-
-std::vector<RunKind>& run_kinds();
-
-// Runs a case with the first kind that accepts it (`flapsim run`, each level of a study);
-// InputError when no kind does.
+// Runs a case of any kind (`flapsim run`, each level of a study); InputError when the case is
+// of no known kind.
 int run_case(Case& c, const RunOptions& o);
+
+// A flight case with aero = "quasi-steady" (apps/run_flight.cpp).
+int run_flight(Case& c, const RunOptions& o);
 
 }  // namespace flapsim::app

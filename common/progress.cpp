@@ -7,6 +7,12 @@
 
 namespace flapsim {
 
+std::string format_number(double v, const char* printf_format) {
+  char b[48];
+  std::snprintf(b, sizeof b, printf_format, v);
+  return b;
+}
+
 static std::atomic<int> g_interrupts{0};
 
 extern "C" void flapsim_on_sigint(int) {

@@ -7,6 +7,9 @@
 
 namespace flapsim {
 
+// A number for progress lines and tables, printf-formatted (default: 3 significant digits, e).
+std::string format_number(double v, const char* printf_format = "%.3e");
+
 void install_interrupt_handler();
 bool interrupt_requested();
 void clear_interrupt();              // tests

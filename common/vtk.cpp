@@ -1,5 +1,6 @@
 #include "common/vtk.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
@@ -10,8 +11,9 @@ namespace flapsim {
 
 void write_vts(const std::filesystem::path& path, std::array<int, 3> d, const std::vector<double>& x,
                const std::vector<double>& y, const std::vector<double>& z,
-               const std::vector<VtkField>& fields) {
+               const std::vector<VtkField>& fields, const std::vector<VtkField>& cell_fields) {
   const std::size_t np = std::size_t(d[0]) * d[1] * d[2];
+  const std::size_t nc = std::size_t(std::max(1, d[0] - 1)) * std::max(1, d[1] - 1) * std::max(1, d[2] - 1);
   if (x.size() != np || y.size() != np || z.size() != np)
     throw std::runtime_error("write_vts: coordinate arrays do not match dims");
   std::ostringstream h;
@@ -21,24 +23,36 @@ void write_vts(const std::filesystem::path& path, std::array<int, 3> d, const st
   h << "<?xml version=\"1.0\"?>\n"
     << "<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
     << "<StructuredGrid WholeExtent=\"" << extent << "\">\n<Piece Extent=\"" << extent << "\">\n";
-  h << "<PointData>\n";
-  for (const auto& f : fields) {
-    if (f.data.size() != np * std::size_t(f.ncomp))
-      throw std::runtime_error("write_vts: field " + f.name + " has the wrong size");
-    h << "<DataArray type=\"Float64\" Name=\"" << f.name << "\" NumberOfComponents=\"" << f.ncomp
-      << "\" format=\"appended\" offset=\"" << offset << "\"/>\n";
-    offset += 8 + f.data.size() * 8;
-  }
-  h << "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\""
+  auto arrays = [&](const char* tag, const std::vector<VtkField>& fs, std::size_t n) {
+    h << "<" << tag << ">\n";
+    for (const auto& f : fs) {
+      if (f.data.size() != n * std::size_t(f.ncomp))
+        throw std::runtime_error("write_vts: field " + f.name + " has the wrong size");
+      h << "<DataArray type=\"" << (f.uint8 ? "UInt8" : "Float64") << "\" Name=\"" << f.name << "\" NumberOfComponents=\"" << f.ncomp
+        << "\" format=\"appended\" offset=\"" << offset << "\"/>\n";
+      offset += 8 + f.data.size() * (f.uint8 ? 1 : 8);
+    }
+    h << "</" << tag << ">\n";
+  };
+  arrays("PointData", fields, np);
+  arrays("CellData", cell_fields, nc);
+  h << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\""
     << offset << "\"/>\n</Points>\n</Piece>\n</StructuredGrid>\n<AppendedData encoding=\"raw\">\n_";
   AtomicFile out(path);
   const std::string head = h.str();
   out.write(head.data(), head.size());
-  for (const auto& f : fields) {
-    std::uint64_t n = f.data.size() * 8;
-    out.write_pod(n);
-    out.write(f.data.data(), n);
-  }
+  for (const auto* fs : {&fields, &cell_fields})
+    for (const auto& f : *fs) {
+      if (f.uint8) {
+        std::vector<std::uint8_t> b(f.data.begin(), f.data.end());
+        out.write_pod(std::uint64_t(b.size()));
+        out.write(b.data(), b.size());
+      } else {
+        std::uint64_t n = f.data.size() * 8;
+        out.write_pod(n);
+        out.write(f.data.data(), n);
+      }
+    }
   std::vector<double> pts(3 * np);
   for (std::size_t i = 0; i < np; ++i) { pts[3 * i] = x[i]; pts[3 * i + 1] = y[i]; pts[3 * i + 2] = z[i]; }
   std::uint64_t n = pts.size() * 8;

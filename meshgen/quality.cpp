@@ -51,7 +51,7 @@ std::vector<WallNode> wall_nodes(const kernels::GridPoints& g, const WallFace& w
   return out;
 }
 
-Quality measure(const kernels::GridPoints& g, const WallFace& wall) {
+Quality measure(const kernels::GridPoints& g, const WallFace& wall, QualityFields* fields) {
   Quality q;
   q.dims = g.dims();
   const int ni = g.ni, nj = g.nj, nk = g.nk;
@@ -59,10 +59,16 @@ Quality measure(const kernels::GridPoints& g, const WallFace& wall) {
   const double tiny = 1e-12 * block_size(g);
   double jmin = std::numeric_limits<double>::infinity(), jmax = -jmin, cmax = 0;
   const double tiny3 = tiny * tiny * tiny;
+  if (fields) {
+    fields->jacobian.clear();
+    fields->skew_deg.clear();
+    fields->stretching.assign(3 * std::size_t(ni) * std::size_t(nj) * std::size_t(nk), 1.0);
+  }
   for (int k = 0; k + 1 < nk; ++k)
     for (int j = 0; j + 1 < nj; ++j)
       for (int i = 0; i + 1 < ni; ++i) {
         V mi{0, 0, 0}, mj{0, 0, 0}, mk{0, 0, 0};
+        double cell_c = 0;   // this cell's largest |cos| between edges at a corner
         for (int c = 0; c < 8; ++c) {
           int a = i + (c & 1), b = j + ((c >> 1) & 1), d = k + ((c >> 2) & 1);
           V ei = sub(g.at(i + 1, b, d), g.at(i, b, d));
@@ -75,14 +81,19 @@ Quality measure(const kernels::GridPoints& g, const WallFace& wall) {
           if (jcorner < -tiny3) ++q.negative_corners;
           // a corner whose edges are coplanar by topology (a sheet's end) has no skew to speak of
           if (std::abs(jcorner) < 1e-9 * li * lj * lk) continue;
-          cmax = std::max({cmax, std::abs(dot(ei, ej)) / (li * lj), std::abs(dot(ej, ek)) / (lj * lk),
-                           std::abs(dot(ek, ei)) / (lk * li)});
+          cell_c = std::max({cell_c, std::abs(dot(ei, ej)) / (li * lj), std::abs(dot(ej, ek)) / (lj * lk),
+                             std::abs(dot(ek, ei)) / (lk * li)});
         }
+        cmax = std::max(cmax, cell_c);
         // (each edge appears in two of the eight corners: 1/8 per corner is the mean of four)
         double jc = dot(mi, cross(mj, mk));
         jmin = std::min(jmin, jc);
         jmax = std::max(jmax, jc);
         if (jc <= 0) ++q.nonpositive_cells;
+        if (fields) {
+          fields->jacobian.push_back(jc);
+          fields->skew_deg.push_back(std::asin(std::min(1.0, cell_c)) * kDeg);
+        }
       }
   q.min_jacobian = jmin;
   q.max_jacobian = jmax;
@@ -101,15 +112,29 @@ Quality measure(const kernels::GridPoints& g, const WallFace& wall) {
             idx[d] = m; idx[a] = v; idx[b] = u;
             return g.at(idx[0], idx[1], idx[2]);
           };
+          auto at_point = [&](int m, double r) {
+            if (!fields) return;
+            int idx[3];
+            idx[d] = m; idx[a] = v; idx[b] = u;
+            fields->stretching[3 * (std::size_t(idx[0]) + std::size_t(ni) * (std::size_t(idx[1]) + std::size_t(nj) * std::size_t(idx[2]))) + std::size_t(d)] = r;
+          };
           double prev = norm(sub(pt(1), pt(0)));
           double first = prev;
           for (int m = 1; m + 1 < n[d]; ++m) {
             double h = norm(sub(pt(m + 1), pt(m)));
-            if (h > tiny && prev > tiny) rmax = std::max(rmax, std::max(h / prev, prev / h));
+            if (h > tiny && prev > tiny) {
+              const double r = std::max(h / prev, prev / h);
+              rmax = std::max(rmax, r);
+              at_point(m, r);
+            }
             prev = h;
           }
-          if (d == 0 && wall.periodic_i && prev > tiny && first > tiny)
-            rmax = std::max(rmax, std::max(first / prev, prev / first));
+          if (d == 0 && wall.periodic_i && prev > tiny && first > tiny) {
+            const double r = std::max(first / prev, prev / first);
+            rmax = std::max(rmax, r);
+            at_point(0, r);
+            at_point(n[d] - 1, r);
+          }
         }
     }
     q.max_stretching_ratio[d] = rmax;

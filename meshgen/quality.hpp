@@ -45,7 +45,16 @@ struct Quality {
   std::array<double, 3> max_stretching_ratio{};  // max(h_{n+1}/h_n, h_n/h_{n+1}) per direction
 };
 
-Quality measure(const kernels::GridPoints& g, const WallFace& wall = {});
+// The figures behind Quality's extremes, per cell and per point, for the grid files
+// (i fastest): the cell Jacobian, the cell's largest corner skew |90° − angle| (0 where every
+// corner is degenerate by topology), and at each point the stretching ratio of the two
+// spacings meeting there along i, j and k (1 at a line's ends, across the cut when periodic).
+struct QualityFields {
+  std::vector<double> jacobian, skew_deg;   // (ni−1)(nj−1)(nk−1)
+  std::vector<double> stretching;           // 3 per point
+};
+
+Quality measure(const kernels::GridPoints& g, const WallFace& wall = {}, QualityFields* fields = nullptr);
 
 // Mean spacing in the outermost j layer: the cube root of the cell volumes of the cells
 // touching j = nj − 1 (the cell size a background grid has to match there).

@@ -1,6 +1,7 @@
 #pragma once
-// Runs a flow case end to end: steady or unsteady, with history, probes, fields, checkpoints,
-// progress on stderr, Ctrl-C (checkpoint, then stop) and restart. Returns the exit code.
+// Runs a flow case end to end on the run driver (run/run_driver.hpp): steady or unsteady, with
+// history, probes, fields, checkpoints, progress on stderr, Ctrl-C (checkpoint, then stop) and
+// restart. Returns the exit code.
 #include <filesystem>
 #include <string>
 

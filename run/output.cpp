@@ -9,7 +9,6 @@
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "common/json.hpp"
-#include "flow/locate.hpp"
 
 namespace flapsim::run {
 
@@ -54,33 +53,6 @@ std::vector<VtkField> flow_fields(const flow::Block& b) {
         Q.data.push_back(0.5 * (oo - ss));
       }
   return {p, vel, vort, Q};
-}
-
-void write_block_vts(const std::filesystem::path& path, const flow::Block& b) {
-  const auto& L = b.L;
-  std::vector<double> x, y, z;
-  for (int k = 0; k < L.nk; ++k)
-    for (int j = 0; j < L.nj; ++j)
-      for (int i = 0; i < L.ni; ++i) {
-        long o = L.at(i, j, k);
-        x.push_back(b.x[0][o]); y.push_back(b.x[1][o]); z.push_back(b.x[2][o]);
-      }
-  write_vts(path, {L.ni, L.nj, L.nk}, x, y, z, flow_fields(b));
-}
-
-std::vector<ProbeSample> sample_line(const flow::Block& b, const std::array<double, 3>& from,
-                                     const std::array<double, 3>& to, int points) {
-  std::vector<ProbeSample> out;
-  for (int m = 0; m < points; ++m) {
-    double s = points > 1 ? double(m) / (points - 1) : 0.0;
-    ProbeSample ps;
-    for (int c = 0; c < 3; ++c) ps.x[c] = from[c] + s * (to[c] - from[c]);
-    flow::CellHit h = flow::locate(b, ps.x);
-    ps.found = h.found;
-    for (int c = 0; c < 4; ++c) ps.q[c] = h.found ? flow::interpolate(b.L, b.q[c], h) : std::nan("");
-    out.push_back(ps);
-  }
-  return out;
 }
 
 void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s) {

@@ -1,5 +1,5 @@
 #pragma once
-// Outputs of a block: VTK fields (p, velocity, vorticity, Q), line probes, checkpoints.
+// Outputs of a run: the fields of a block (p, velocity, vorticity, Q), line probes, checkpoints.
 #include <array>
 #include <filesystem>
 #include <functional>
@@ -18,15 +18,12 @@ namespace flapsim::run {
 // p, velocity, vorticity ω = ∇×u and Q = ½(|Ω|² − |S|²) at the nodes; gradients by
 // ∂/∂x_j = J Σ_l S^l_j ∂/∂ξ^l, central inside, one-sided at non-periodic block faces.
 std::vector<VtkField> flow_fields(const flow::Block& b);
-void write_block_vts(const std::filesystem::path& path, const flow::Block& b);
 
 struct ProbeSample {
   std::array<double, 3> x;
   double q[4];
   bool found;
 };
-std::vector<ProbeSample> sample_line(const flow::Block& b, const std::array<double, 3>& from,
-                                     const std::array<double, 3>& to, int points);
 // Writes probes/<name>.csv: x, y, z, p, u, v, w (points outside the block are skipped).
 void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s);
 

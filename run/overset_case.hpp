@@ -34,6 +34,7 @@ struct OversetCase {
 // A case with at least one [[block]] table.
 bool is_overset_case(const Case& c);
 OversetCase read_overset_case(Case& c);
+// Runs it on the run driver (run/flow_run.cpp, run/run_driver.hpp).
 int run_overset(OversetCase oc, const RunSetup& setup);
 
 }  // namespace flapsim::run

@@ -52,7 +52,7 @@ TEST(FlightCommands, TrimWritesSummaryHistoryAndATrimmedCaseThatRunFlies) {
   // The trimmed case flies the hover: after 2 wingbeats the insect is back where it started.
   ASSERT_EQ(flapsim_cmd("run " + (kOut / "trim" / "trimmed.toml").string() + " --out " + (kOut / "run").string()), 0);
   Json r = Json::parse(read_file(kOut / "run" / "summary.json"));
-  const Json* res = r.find("result");
+  const Json* res = r.find("results");
   ASSERT_TRUE(res);
   EXPECT_LT(std::abs(res->find("x_E")->number()), 1e-6);
   EXPECT_LT(std::abs(res->find("z_E")->number()), 1e-6);

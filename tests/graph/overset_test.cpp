@@ -16,7 +16,7 @@
 #include "common/error.hpp"
 #include "flow/flow_solver.hpp"
 #include "flow/locate.hpp"
-#include "run/multiblock_output.hpp"
+#include "run/fields.hpp"
 #include "graph/overset.hpp"
 #include "graph/pseudo_graph.hpp"
 #include "meshgen/boxes.hpp"
@@ -304,7 +304,7 @@ TEST(OversetOutput, FieldsPerBlockWithIblankVtmAndPvd) {
   Connectivity C(S.blocks, CylinderSystem::faces(), opt);
   C.update(S.blocks);
   const auto dir = std::filesystem::temp_directory_path() / ("flapsim_overset_out_" + std::to_string(::getpid()));
-  MultiBlockFields f(dir);
+  run::FieldSeries f(dir);
   f.write(S.blocks, 0, 0.0);
   f.write(S.blocks, 5, 0.5);
   for (const char* name : {"background_000005.vts", "cylinder_000005.vts", "step_000005.vtm", "flow.pvd"})

@@ -1,0 +1,263 @@
+#include "run/run_driver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "common/error.hpp"
+#include "common/progress.hpp"
+#include "run/fields.hpp"
+
+namespace flapsim::run {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool due(long every, long n) { return every > 0 && n % every == 0; }
+
+class Driver {
+ public:
+  Driver(System& s, Observers& obs, PseudoTally& tally, const RunSpec& spec, const RunSetup& setup)
+      : s_(s), obs_(obs), tally_(tally), spec_(spec), setup_(setup), ckdir_(setup.out / "checkpoint"), prog_(spec.case_name) {}
+
+  int run() {
+    fs::create_directories(setup_.out);
+    restore();
+    open_history();
+    open_summary();
+    try {
+      if (spec_.steady) iterate();
+      else march();
+    } catch (const RunError& e) {   // the last good checkpoint stays as it was
+      status_ = "diverged";
+      results()["error"] = e.what();
+      write_summary();
+      throw;
+    }
+    finish();
+    return stopped_ || (spec_.steady && !last_.converged) ? 1 : 0;
+  }
+
+ private:
+  System& s_;
+  Observers& obs_;
+  PseudoTally& tally_;
+  const RunSpec& spec_;
+  const RunSetup& setup_;
+  const fs::path ckdir_;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  Progress prog_;
+  CheckpointMeta start_;
+  std::unique_ptr<FieldSeries> fields_;
+  CsvWriter hist_;
+  Json sum_;
+  std::string status_ = "running";
+  flow::PseudoReport last_;
+  long index_ = 0;           // iterations (steady) or steps done
+  long unconverged_ = 0;     // steps whose pseudo-iterations stopped at the cap (this run)
+  long pseudo_run_ = 0;      // pseudo-iterations of this run (timings)
+  bool stopped_ = false;
+
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  Json& results() { return sum_["results"]; }
+
+  // restore: the time level, the blocks moved there, the fields, the observers' sums.
+  void restore() {
+    if (setup_.restart.empty()) return;
+    const fs::path dir = checkpoint_dir_of(setup_.restart);
+    Checkpoint ck = read_checkpoint(dir, spec_.checkpoint_name, spec_.case_name, s_.blocks());
+    std::size_t n = 0;
+    for (auto& o : obs_) n += o->sum_count();
+    if (ck.meta.sums.size() != n)
+      throw InputError((dir / (spec_.checkpoint_name + ".bin")).string(), "", std::to_string(n) + " running sums (this kind of run's)",
+                       std::to_string(ck.meta.sums.size()) + " values");
+    start_ = ck.meta;
+    s_.restore(start_.step, start_.time, start_.dt_prev);
+    restore_fields(ck, s_.blocks());
+    tally_.from = start_.step;
+    const double* at = start_.sums.data();
+    for (auto& o : obs_) { o->restore(at); at += o->sum_count(); }
+  }
+
+  void open_history() {
+    fields_ = std::make_unique<FieldSeries>(setup_.out / "fields", start_.fields);
+    const fs::path path = setup_.out / "history.csv";
+    const bool append = !setup_.restart.empty() && fs::exists(path);
+    if (append) trim_history(path, spec_.steady ? start_.iterations : start_.step);
+    std::vector<Column> cols;
+    if (spec_.steady) cols = {{"iteration", ""}};
+    else cols = {{"step", ""}, {"t", "c/U"}, {"pseudo_iterations", ""}};
+    for (Column c : {Column{"residual", "U^2/c"}, Column{"residual_drop", ""}, Column{"divergence", "U/c"}}) cols.push_back(c);
+    for (auto& o : obs_) o->columns(spec_.steady, cols);
+    hist_ = CsvWriter(path, cols, append);
+  }
+
+  void open_summary() {
+    sum_ = setup_.header.is_object() ? setup_.header : Json::object();
+    sum_["case"] = spec_.case_name;
+    sum_["kind"] = spec_.kind;
+    sum_["inputs"] = Json::object();   // create every top-level key before taking references
+    sum_["results"] = Json::object();
+    sum_["outputs"] = Json::object();
+    Json& in = sum_["inputs"];
+    s_.describe(in);
+    const flow::FlowParams& prm = s_.params();
+    in["flow"]["re"] = prm.re;
+    in["flow"]["beta"] = prm.beta;
+    in["flow"]["kappa"] = prm.kappa;
+    in["solver"]["implicit"] = prm.implicit == flow::Implicit::lusgs ? "lu-sgs" : "block-lu-sgs";
+    in["solver"]["cfl"] = prm.cfl;
+    in["solver"]["chunks"] = prm.chunks;
+    in["solver"]["sweeps"] = prm.sweeps;
+    in["solver"]["max_iterations"] = spec_.pc.max_iterations;
+    in["solver"]["tolerance"] = spec_.pc.tolerance;
+    in["solver"]["divergence"] = spec_.pc.tol_div;
+    in["time"]["mode"] = spec_.steady ? "steady" : "unsteady";
+    if (!spec_.steady) { in["time"]["dt"] = spec_.dt; in["time"]["steps"] = spec_.steps; }
+    if (!setup_.restart.empty()) in["restart"] = setup_.restart;
+  }
+
+  // record: a history row, observers' columns after the driver's, and a progress line.
+  void record(const flow::PseudoReport& r) {
+    const double drop = r.res0 > 0 ? r.res / r.res0 : 0.0;
+    std::vector<double> v;
+    if (spec_.steady) v = {double(index_)};
+    else v = {double(index_), s_.time(), double(r.iterations)};
+    for (double x : {r.res, drop, r.div}) v.push_back(x);
+    const Tick t{spec_.steady, index_, s_.time(), r};
+    for (auto& o : obs_) o->row(t, v);
+    hist_.row(v);
+    if (setup_.quiet) return;
+    if (spec_.steady)
+      prog_.update(double(index_), spec_.pc.max_iterations, "residual " + format_number(r.res) + " drop " + format_number(drop) + " div " + format_number(r.div));
+    else
+      prog_.update(double(index_), double(spec_.steps), "t " + format_number(s_.time()) + " pseudo " + std::to_string(r.iterations) + " residual " +
+                                                          format_number(r.res) + " div " + format_number(r.div));
+  }
+
+  void write_fields() { fields_->write(s_.blocks(), index_, spec_.steady ? double(index_) : s_.time()); }
+
+  // checkpoint: after the fields of the same index (it lists the series written so far).
+  void checkpoint(long iterations, double res0) {
+    CheckpointMeta m;
+    m.case_name = spec_.case_name;
+    m.step = s_.step_index();
+    m.time = s_.time();
+    m.dt_prev = s_.dt_prev();
+    m.iterations = iterations;
+    m.res0 = res0;
+    for (auto& o : obs_) o->sums(m.sums);
+    m.fields = fields_->series();
+    write_checkpoint(ckdir_, spec_.checkpoint_name, s_.blocks(), m);
+  }
+
+  bool interrupted() { return stopped_ = stopped_ || interrupt_requested(); }
+
+  // advance (steady): pseudo-iterations until converged, what is left of the budget after a restart.
+  void iterate() {
+    const long it0 = start_.iterations;
+    index_ = it0;
+    flow::PseudoControl pc = spec_.pc;
+    pc.max_iterations = int(std::max(0L, long(spec_.pc.max_iterations) - it0));
+    pc.min_iterations = int(std::max(1L, long(spec_.pc.min_iterations) - it0));
+    auto on_iter = [&](int it, const flow::PseudoReport& r) {
+      index_ = it0 + it;
+      last_ = r;
+      ++pseudo_run_;
+      record(r);
+      if (due(spec_.fields_every, index_)) write_fields();
+      if (due(spec_.checkpoint_every, index_) && !r.converged) checkpoint(index_, r.res0);
+      return !interrupted();
+    };
+    if (pc.max_iterations > 0) last_ = s_.solve_steady(pc, on_iter, start_.res0);
+    checkpoint(index_, last_.res0 > 0 ? last_.res0 : start_.res0);
+    status_ = stopped_ ? "interrupted" : last_.converged ? "converged" : "not converged";
+  }
+
+  // advance (unsteady): physical steps to the case's last.
+  void march() {
+    index_ = s_.step_index();
+    while (index_ < spec_.steps) {
+      last_ = s_.step(spec_.dt, spec_.pc);
+      index_ = s_.step_index();
+      tally_.total += last_.iterations;
+      pseudo_run_ += last_.iterations;
+      if (!last_.converged) ++unconverged_;
+      record(last_);
+      if (due(spec_.fields_every, index_)) write_fields();
+      if (due(spec_.checkpoint_every, index_)) checkpoint(0, 0);
+      if (interrupted()) break;
+    }
+    checkpoint(0, 0);
+    status_ = stopped_ ? "interrupted" : "completed";
+  }
+
+  // probes: sampled from the end state (points no block holds are skipped).
+  void probes() {
+    sum_["outputs"]["probes"] = write_probes(setup_.out, spec_.probes, [&](const LineProbe& p) {
+      std::vector<ProbeSample> line;
+      for (int m = 0; m < p.points; ++m) {
+        ProbeSample ps;
+        const double f = double(m) / double(p.points - 1);
+        for (int c = 0; c < 3; ++c) ps.x[std::size_t(c)] = p.from[std::size_t(c)] + f * (p.to[std::size_t(c)] - p.from[std::size_t(c)]);
+        ps.found = s_.sample(ps.x, ps.q);
+        line.push_back(ps);
+      }
+      return line;
+    }, results());
+  }
+
+  void write_summary() {
+    Json& res = results();
+    res["status"] = status_;
+    res["wall_time_s"] = wall();
+    Json& o = sum_["outputs"];
+    o["history"] = "history.csv";
+    o["fields"] = fields_->series().empty() ? Json() : Json("fields/flow.pvd");
+    o["checkpoint"] = "checkpoint/";
+    if (!o.find("probes")) o["probes"] = Json(Json::Array{});
+    atomic_write(setup_.out / "summary.json", sum_.dump());
+  }
+
+  // finish: the end state's fields (unless just written), probes, results, summary.json.
+  void finish() {
+    if (!due(spec_.fields_every, index_)) write_fields();
+    for (auto& o : obs_) o->finish(spec_.steady);
+    probes();
+    Json& res = results();
+    double points = 0;
+    for (const flow::Block& b : s_.blocks()) points += double(b.L.points());
+    if (spec_.steady) {
+      res["iterations"] = index_;
+      res["converged"] = last_.converged;
+    } else {
+      const long ran = index_ - start_.step;
+      res["steps"] = index_;
+      res["time"] = s_.time();
+      res["pseudo_iterations_total"] = tally_.total;
+      res["pseudo_iterations_per_step"] = double(tally_.total) / double(std::max(1L, index_ - tally_.from));
+      res["steps_not_converged"] = unconverged_;
+      res["wall_time_per_step_s"] = ran > 0 ? wall() / double(ran) : 0.0;
+    }
+    res["residual"] = last_.res;
+    res["residual_drop"] = last_.res0 > 0 ? last_.res / last_.res0 : 0.0;
+    res["divergence_max"] = last_.div;
+    res["ns_per_point_iteration"] = pseudo_run_ > 0 ? 1e9 * wall() / (points * double(pseudo_run_)) : 0.0;
+    for (auto& o : obs_) o->summary(sum_, res);
+    write_summary();
+    if (!setup_.quiet)
+      prog_.finish(spec_.steady ? status_ + " after " + std::to_string(index_) + " iterations, residual drop " + format_number(res["residual_drop"].number())
+                                : status_ + " at step " + std::to_string(index_));
+    if (stopped_)
+      std::fprintf(stderr, "flapsim: interrupted; checkpoint in %s (continue with --restart %s)\n", ckdir_.c_str(), setup_.out.c_str());
+  }
+};
+
+}  // namespace
+
+int drive(System& system, Observers& observers, PseudoTally& tally, const RunSpec& spec, const RunSetup& setup) {
+  return Driver(system, observers, tally, spec, setup).run();
+}
+
+}  // namespace flapsim::run

@@ -1,0 +1,140 @@
+#include "run/systems.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flow/locate.hpp"
+#include "graph/multiblock.hpp"
+
+namespace flapsim::run {
+
+namespace {
+
+// What both solvers offer under the same names.
+template <class Solver>
+class SolverSystem : public System {
+ public:
+  template <class... Args>
+  explicit SolverSystem(Args&&... args) : s_(std::forward<Args>(args)...) {}
+  const flow::FlowParams& params() const override { return s_.params(); }
+  long step_index() const override { return s_.step_index(); }
+  double time() const override { return s_.time(); }
+  double dt_prev() const override { return s_.dt_prev(); }
+  void restore(long n, double t, double dt_prev) override { s_.restore(n, t, dt_prev); }
+  flow::PseudoReport solve_steady(const flow::PseudoControl& pc, const std::function<bool(int, const flow::PseudoReport&)>& on_iter,
+                                  double res0) override {
+    return s_.solve_steady(pc, on_iter, res0);
+  }
+  flow::PseudoReport step(double dt, const flow::PseudoControl& pc) override { return s_.step(dt, pc); }
+ protected:
+  Solver s_;
+};
+
+class SingleBlock : public SolverSystem<flow::FlowSolver> {
+ public:
+  SingleBlock(const FlowCase& fc, int threads)
+      : SolverSystem(flow::make_block(fc.grid, fc.bc, fc.file), fc.prm, fc.far, fc.motion, threads) {
+    s_.set_uniform(fc.p0, fc.u0);
+  }
+  std::span<flow::Block> blocks() override { return {&s_.block(), 1}; }
+  bool sample(const std::array<double, 3>& x, double q[4]) const override {
+    const flow::Block& b = s_.block();
+    const flow::CellHit h = flow::locate(b, x);
+    for (int c = 0; c < 4; ++c) q[c] = h.found ? flow::interpolate(b.L, b.q[c], h) : std::nan("");
+    return h.found;
+  }
+  void describe(Json& in) const override {
+    const flow::Block& b = s_.block();
+    in["grid"]["dims"] = Json::array(std::vector<int>{b.L.ni, b.L.nj, b.L.nk});
+    in["grid"]["points"] = b.L.points();
+  }
+  const flow::FlowSolver& solver() const { return s_; }
+};
+
+// Δt/Δτ over the solved nodes after each step (unsteady): its range per step in the history,
+// over the run in the results.
+class DualTimeRatio : public Observer {
+ public:
+  DualTimeRatio(const SingleBlock& s, double dt) : s_(s), dt_(dt) {}
+  void columns(bool steady, std::vector<Column>& c) const override {
+    if (!steady) c.insert(c.end(), {{"dt_over_dtau_min", ""}, {"dt_over_dtau_max", ""}});
+  }
+  void row(const Tick& t, std::vector<double>& v) override {
+    if (t.steady) return;
+    const auto r = s_.solver().dt_over_dtau(dt_);
+    range_ = {std::min(range_[0], r[0]), std::max(range_[1], r[1])};
+    v.insert(v.end(), {r[0], r[1]});
+  }
+  void summary(Json&, Json& res) override {
+    if (range_[1] > 0) res["dt_over_dtau"] = Json::array(std::vector<double>{range_[0], range_[1]});
+  }
+
+ private:
+  const SingleBlock& s_;
+  double dt_;
+  std::array<double, 2> range_{1e300, 0};
+};
+
+class MultiBlock : public SolverSystem<graph::MultiBlockSolver> {
+ public:
+  MultiBlock(OversetCase& oc, int threads) : SolverSystem(take(oc, threads)) {
+    const double p0 = oc.p0;
+    const auto u0 = oc.u0;
+    s_.set_field([p0, u0](double, double, double) { return std::array<double, 4>{p0, u0[0], u0[1], u0[2]}; });
+  }
+  std::span<flow::Block> blocks() override { return s_.blocks(); }
+  bool sample(const std::array<double, 3>& x, double q[4]) const override { return conn().sample(s_.blocks(), x, q); }
+  void describe(Json& in) const override {
+    for (const flow::Block& b : s_.blocks()) in["blocks"][b.name]["dims"] = Json::array(std::vector<int>{b.L.ni, b.L.nj, b.L.nk});
+  }
+  const graph::ConnectivityStats& stats() const { return conn().stats(); }
+  const graph::MultiBlockTiming& timing() const { return s_.timing(); }
+
+ private:
+  static graph::MultiBlockSetup take(OversetCase& oc, int threads) {
+    oc.setup.threads = threads;
+    return std::move(oc.setup);
+  }
+  const graph::Connectivity& conn() const { return const_cast<graph::MultiBlockSolver&>(s_).connectivity(); }
+};
+
+// Receivers and orphans after each update; holes and connectivity timings in the results.
+class ConnectivityReport : public Observer {
+ public:
+  explicit ConnectivityReport(const MultiBlock& s) : s_(s) {}
+  void columns(bool, std::vector<Column>& c) const override { c.insert(c.end(), {{"receivers", ""}, {"orphans", ""}}); }
+  void row(const Tick&, std::vector<double>& v) override {
+    v.insert(v.end(), {double(s_.stats().receivers), double(s_.stats().orphans)});
+  }
+  void summary(Json&, Json& res) override {
+    res["receivers"] = s_.stats().receivers;
+    res["orphans"] = s_.stats().orphans;
+    res["holes"] = s_.stats().holes;
+    const auto& T = s_.timing();
+    res["connectivity_s_per_update"] = T.updates > 0 ? T.connectivity / double(T.updates) : 0.0;
+    res["pseudo_iteration_s"] = T.iterations > 0 ? T.pseudo / double(T.iterations) : 0.0;
+  }
+
+ private:
+  const MultiBlock& s_;
+};
+
+}  // namespace
+
+SystemAndObservers single_block_system(const FlowCase& fc, int threads) {
+  auto s = std::make_unique<SingleBlock>(fc, threads);
+  SystemAndObservers r;
+  r.observers.push_back(std::make_unique<DualTimeRatio>(*s, fc.dt));
+  r.system = std::move(s);
+  return r;
+}
+
+SystemAndObservers multi_block_system(OversetCase& oc, int threads) {
+  auto s = std::make_unique<MultiBlock>(oc, threads);
+  SystemAndObservers r;
+  r.observers.push_back(std::make_unique<ConnectivityReport>(*s));
+  r.system = std::move(s);
+  return r;
+}
+
+}  // namespace flapsim::run
