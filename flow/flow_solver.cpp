@@ -1,9 +1,7 @@
 #include "flow/flow_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <sstream>
-
-#include "common/error.hpp"
 
 namespace flapsim::flow {
 
@@ -31,7 +29,7 @@ RigidState PrescribedMotion::at(double t) const {
 }
 
 FlowSolver::FlowSolver(Block b, FlowParams prm, FarState far, PrescribedMotion motion, int threads)
-    : b_(std::move(b)), prm_(prm), far_(far), motion_(motion), threads_(std::max(1, threads)),
+    : DualTimeSolver(prm), b_(std::move(b)), far_(far), motion_(motion), threads_(std::max(1, threads)),
       arena_(std::make_unique<tbb::task_arena>(threads_)) {
   apply_motion(b_, motion_.at(0.0));
 }
@@ -41,23 +39,13 @@ void FlowSolver::set_uniform(double p, const std::array<double, 3>& u) {
 }
 
 void FlowSolver::set_field(const std::function<std::array<double, 4>(double, double, double)>& f) {
-  for (long o = 0; o < b_.L.size; ++o) {
-    auto v = f(b_.x[0][o], b_.x[1][o], b_.x[2][o]);
-    for (int c = 0; c < 4; ++c) b_.q[c][o] = b_.qn[c][o] = b_.qnm1[c][o] = v[std::size_t(c)];
-  }
+  fill_field(b_, f);
   apply_bcs(b_, prm_, far_);
   b_.qn = b_.q;
   b_.qnm1 = b_.q;
 }
 
-void FlowSolver::set_source(const std::function<std::array<double, 4>(double, double, double)>& f) {
-  b_.src = kernels::FieldSet(b_.L, 4);
-  b_.has_source = true;
-  for (long o = 0; o < b_.L.size; ++o) {
-    auto v = f(b_.x[0][o], b_.x[1][o], b_.x[2][o]);
-    for (int c = 0; c < 4; ++c) b_.src[c][o] = v[std::size_t(c)] * b_.geo[1][o];   // scaled by 1/J
-  }
-}
+void FlowSolver::set_source(const std::function<std::array<double, 4>(double, double, double)>& f) { fill_source(b_, f); }
 
 kernels::ResNorms FlowSolver::pseudo_iteration(const TimeTerm& tt) {
   kernels::ResNorms r;
@@ -69,59 +57,11 @@ kernels::ResNorms FlowSolver::pseudo_iteration(const TimeTerm& tt) {
   return r;
 }
 
-static double solved_points(const Block& b) {
-  return double(b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
-}
-
-static PseudoReport iterate(FlowSolver& s, const TimeTerm& tt, const PseudoControl& pc,
-                            const std::function<bool(int, const PseudoReport&)>& on_iter,
-                            const std::string& where, double res0 = 0.0) {
-  PseudoReport rep;
-  const double np = std::max(1.0, solved_points(s.block()));
-  for (int it = 1; it <= pc.max_iterations; ++it) {
-    kernels::ResNorms r = s.pseudo_iteration(tt);
-    rep.iterations = it;
-    rep.res = std::sqrt(r.sum_m / np);
-    rep.div = r.max_p / s.params().beta;
-    if (it == 1) rep.res0 = res0 > 0 ? res0 : rep.res;
-    if (!std::isfinite(rep.res) || !std::isfinite(rep.div) || rep.res > 1e8 * std::max(rep.res0, 1e-300) + 1e8) {
-      s.check_finite(where + ", pseudo-iteration " + std::to_string(it));
-      std::ostringstream o;
-      o << "diverged at " << where << ", pseudo-iteration " << it << ": block " << s.block().name << ", "
-        << s.worst_residual() << ", RMS momentum residual " << rep.res << " (started at " << rep.res0 << ")";
-      throw RunError(o.str());
-    }
-    rep.converged = it >= pc.min_iterations && rep.res <= pc.tolerance * rep.res0 && rep.div <= pc.tol_div;
-    if (on_iter && !on_iter(it, rep)) break;
-    if (rep.converged) break;
-  }
-  s.check_finite(where);
-  return rep;
-}
-
-PseudoReport FlowSolver::solve_steady(const PseudoControl& pc, const std::function<bool(int, const PseudoReport&)>& on_iter,
-                                      double res0) {
-  return iterate(*this, TimeTerm{}, pc, on_iter, "steady iteration", res0);
-}
-
-PseudoReport FlowSolver::step(double dt, const PseudoControl& pc) {
-  b_.qnm1 = b_.qn;
-  b_.qn = b_.q;
-  TimeTerm tt;
-  if (n_ == 0) tt = {1.0 / dt, 1.0 / dt, 0.0};                     // BDF1 start-up
-  else {                                                            // variable-step BDF2 (§6.1)
-    double w = dt / dt_prev_;
-    tt = {(1 + 2 * w) / (1 + w) / dt, (1 + w) / dt, w * w / (1 + w) / dt};
-  }
-  t_ += dt;
+void FlowSolver::advance_to(double t) {
   arena_->execute([&] {
-    apply_motion(b_, motion_.at(t_));
+    apply_motion(b_, motion_.at(t));
     apply_bcs(b_, prm_, far_);
   });
-  PseudoReport r = iterate(*this, tt, pc, {}, "step " + std::to_string(n_ + 1));
-  dt_prev_ = dt;
-  ++n_;
-  return r;
 }
 
 std::array<double, 2> FlowSolver::dt_over_dtau(double dt) const {
@@ -136,42 +76,6 @@ std::array<double, 2> FlowSolver::dt_over_dtau(double dt) const {
         lo = std::min(lo, ratio); hi = std::max(hi, ratio);
       }
   return {lo, hi};
-}
-
-std::string FlowSolver::worst_residual() const {
-  static const char* names[4] = {"p", "u", "v", "w"};
-  const auto& L = b_.L;
-  double worst = -1;
-  int wi = 0, wj = 0, wk = 0, wc = 0;
-  for (int k = b_.lo[2]; k < b_.hi[2]; ++k)
-    for (int j = b_.lo[1]; j < b_.hi[1]; ++j)
-      for (int i = b_.lo[0]; i < b_.hi[0]; ++i)
-        for (int c = 0; c < 4; ++c) {
-          long o = L.at(i, j, k);
-          double v = std::fabs(b_.res[c][o] * b_.geo[0][o]);
-          if (!(v <= worst)) { worst = v; wi = i; wj = j; wk = k; wc = c; }
-        }
-  std::ostringstream o;
-  o << "cell (" << wi << ", " << wj << ", " << wk << "), variable " << names[wc] << " (residual " << worst
-    << ", value " << b_.q[wc][L.at(wi, wj, wk)] << ")";
-  return o.str();
-}
-
-void FlowSolver::check_finite(const std::string& where) const {
-  static const char* names[4] = {"p", "u", "v", "w"};
-  const auto& L = b_.L;
-  for (int k = 0; k < L.nk; ++k)
-    for (int j = 0; j < L.nj; ++j)
-      for (int i = 0; i < L.ni; ++i)
-        for (int c = 0; c < 4; ++c) {
-          double v = b_.q[c][L.at(i, j, k)];
-          if (!std::isfinite(v)) {
-            std::ostringstream o;
-            o << "diverged at " << where << ": block " << b_.name << ", cell (" << i << ", " << j << ", " << k
-              << "), variable " << names[c] << " = " << v;
-            throw RunError(o.str());
-          }
-        }
 }
 
 }  // namespace flapsim::flow

@@ -2,7 +2,9 @@
 // Multi-block dual-time solver on moving overset grids (numerics.md §10.7): per physical step
 // shift the time levels, move every block to t^{n+1}, update the connectivity (holes, fringes,
 // donors; re-entering nodes get every level interpolated), then pseudo-iterate with the flow
-// graph of graph/pseudo_graph.hpp (sweeps, exchanges, fixed-order convergence reduction).
+// graph of graph/pseudo_graph.hpp (sweeps, exchanges, fixed-order convergence reduction). The
+// time levels, BDF coefficients, convergence loop and divergence diagnostic are the dual-time
+// core's (flow/dualtime.hpp), which this solver drives with all its blocks as one system.
 #include <array>
 #include <functional>
 #include <memory>
@@ -12,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "flow/bc.hpp"
+#include "flow/dualtime.hpp"
 #include "flow/flow_solver.hpp"
 #include "graph/overset.hpp"
 #include "graph/pseudo_graph.hpp"
@@ -36,7 +39,7 @@ struct MultiBlockTiming {   // accumulated wall-clock seconds
   long iterations = 0, updates = 0, step_count = 0;
 };
 
-class MultiBlockSolver {
+class MultiBlockSolver final : public flow::DualTimeSolver {
  public:
   explicit MultiBlockSolver(MultiBlockSetup s);
 
@@ -44,8 +47,6 @@ class MultiBlockSolver {
   const std::vector<flow::Block>& blocks() const { return b_; }
   Connectivity& connectivity() { return *conn_; }
   PseudoGraph& graph() { return *graph_; }
-  const flow::FlowParams& params() const { return prm_; }
-  double time() const { return t_; }
   const MultiBlockTiming& timing() const { return timing_; }
 
   // q and both time levels from f(x, y, z) on every block, then the exchange and the BCs.
@@ -54,16 +55,11 @@ class MultiBlockSolver {
   void set_source(const std::function<std::array<double, 4>(double, double, double)>& f);
 
   // One replay of the flow graph; norms summed over blocks in block order (field nodes only).
-  kernels::ResNorms pseudo_iteration(const flow::TimeTerm& tt);
-  // Steady: on_iter(iteration, report) after each (false stops); res0: reference residual of
-  // the relative tolerance (0: the first iterate's; a restart passes the original run's).
-  flow::PseudoReport solve_steady(const flow::PseudoControl& pc, const std::function<bool(int, const flow::PseudoReport&)>& on_iter = {},
-                            double res0 = 0.0);
+  kernels::ResNorms pseudo_iteration(const flow::TimeTerm& tt) override;
+  // One physical step (the core's), timed.
   flow::PseudoReport step(double dt, const flow::PseudoControl& pc);
   // Moves the blocks to time t and rebuilds the connectivity (start, restart).
   void place(double t);
-  long step_index() const { return n_; }
-  double dt_prev() const { return dt_prev_; }
   // Restart at time level n, time t: moves the blocks to t and rebuilds the connectivity (the
   // caller then reads the fields). At the current time (steady runs, t = 0) the constructor's
   // connectivity stays: rebuilding it would only repeat the work.
@@ -76,7 +72,6 @@ class MultiBlockSolver {
  private:
   std::vector<flow::Block> b_;
   std::vector<MotionLaw> motion_;
-  flow::FlowParams prm_;
   flow::FarState far_;
   int threads_;
   std::unique_ptr<tbb::task_arena> arena_;
@@ -85,12 +80,11 @@ class MultiBlockSolver {
   std::vector<kernels::ResNorms> norms_;   // one slot per block
   kernels::ResNorms total_;
   flow::TimeTerm tt_;
-  double t_ = 0, dt_prev_ = 0;
-  long n_ = 0;
   MultiBlockTiming timing_;
   void exchange_all();
-  flow::PseudoReport iterate(const flow::PseudoControl& pc, const std::string& where,
-                       const std::function<bool(int, const flow::PseudoReport&)>& on_iter = {}, double res0 = 0.0);
+  std::span<flow::Block> system_blocks() override { return b_; }
+  std::span<const flow::Block> system_blocks() const override { return b_; }
+  void advance_to(double t) override;   // place(t), then the exchange and the BCs
 };
 
 }  // namespace flapsim::graph

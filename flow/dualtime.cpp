@@ -1,0 +1,139 @@
+#include "flow/dualtime.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace flapsim::flow {
+
+namespace {
+
+const char* const var_names[4] = {"p", "u", "v", "w"};
+
+bool field_node(const Block& b, long o) { return b.iblank.empty() || b.iblank[std::size_t(o)] == 1; }
+
+// Solved field nodes of the system: the count the RMS residual is taken over.
+double field_points(std::span<const Block> blocks) {
+  double n = 0;
+  for (const Block& b : blocks) {
+    if (b.iblank.empty()) {
+      n += double(b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
+      continue;
+    }
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) n += field_node(b, b.L.at(i, j, k));
+  }
+  return n;
+}
+
+}  // namespace
+
+TimeTerm bdf_time_term(long n, double dt, double dt_prev) {
+  if (n == 0) return {1.0 / dt, 1.0 / dt, 0.0};   // BDF1 start-up
+  const double w = dt / dt_prev;                   // variable-step BDF2 (numerics.md §6.1)
+  return {(1 + 2 * w) / (1 + w) / dt, (1 + w) / dt, w * w / (1 + w) / dt};
+}
+
+void fill_field(Block& b, const std::function<std::array<double, 4>(double, double, double)>& f) {
+  for (long o = 0; o < b.L.size; ++o) {
+    auto v = f(b.x[0][o], b.x[1][o], b.x[2][o]);
+    for (int c = 0; c < 4; ++c) b.q[c][o] = v[std::size_t(c)];
+  }
+}
+
+void fill_source(Block& b, const std::function<std::array<double, 4>(double, double, double)>& f) {
+  b.src = kernels::FieldSet(b.L, 4);
+  b.has_source = true;
+  for (long o = 0; o < b.L.size; ++o) {
+    auto v = f(b.x[0][o], b.x[1][o], b.x[2][o]);
+    for (int c = 0; c < 4; ++c) b.src[c][o] = v[std::size_t(c)] * b.geo[1][o];   // scaled by 1/J
+  }
+}
+
+PseudoReport DualTimeSolver::solve_steady(const PseudoControl& pc, const PseudoCallback& on_iter, double res0) {
+  return converge(TimeTerm{}, pc, on_iter, "steady iteration", res0);
+}
+
+PseudoReport DualTimeSolver::step(double dt, const PseudoControl& pc) {
+  for (Block& b : system_blocks()) {
+    b.qnm1 = b.qn;
+    b.qn = b.q;
+  }
+  const TimeTerm tt = bdf_time_term(n_, dt, dt_prev_);
+  t_ += dt;
+  advance_to(t_);
+  PseudoReport r = converge(tt, pc, {}, "step " + std::to_string(n_ + 1), 0.0);
+  dt_prev_ = dt;
+  ++n_;
+  return r;
+}
+
+PseudoReport DualTimeSolver::converge(const TimeTerm& tt, const PseudoControl& pc, const PseudoCallback& on_iter,
+                                      const std::string& where, double res0) {
+  PseudoReport rep;
+  const double np = std::max(1.0, field_points(system_blocks()));
+  auto at = [&] { return where + ", pseudo-iteration " + std::to_string(rep.iterations); };
+  for (int it = 1; it <= pc.max_iterations; ++it) {
+    kernels::ResNorms r = pseudo_iteration(tt);
+    rep.iterations = it;
+    rep.res = std::sqrt(r.sum_m / np);
+    rep.div = r.max_p / prm_.beta;
+    if (it == 1) rep.res0 = res0 > 0 ? res0 : rep.res;
+    if (!std::isfinite(rep.res) || !std::isfinite(rep.div) || rep.res > 1e8 * std::max(rep.res0, 1e-300) + 1e8) {
+      check_finite(at());   // the first non-finite value, if there is one
+      std::ostringstream o;
+      o << "diverged at " << at() << ": " << worst_residual() << ", RMS momentum residual " << rep.res
+        << " (started at " << rep.res0 << ")";
+      throw RunError(o.str());
+    }
+    rep.converged = it >= pc.min_iterations && rep.res <= pc.tolerance * rep.res0 && rep.div <= pc.tol_div;
+    if (on_iter && !on_iter(it, rep)) break;
+    if (rep.converged) break;
+  }
+  check_finite(at());
+  return rep;
+}
+
+std::string DualTimeSolver::worst_residual() const {
+  double worst = -1;
+  const Block* wb = nullptr;
+  int wi = 0, wj = 0, wk = 0, wc = 0;
+  for (const Block& b : system_blocks())
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+          const long o = b.L.at(i, j, k);
+          if (!field_node(b, o)) continue;
+          for (int c = 0; c < 4; ++c) {
+            const double v = std::fabs(b.res[c][o] * b.geo[0][o]);
+            if (!(v <= worst)) { worst = v; wb = &b; wi = i; wj = j; wk = k; wc = c; }
+          }
+        }
+  if (!wb) return "no field node";
+  std::ostringstream o;
+  o << "block " << wb->name << ", cell (" << wi << ", " << wj << ", " << wk << "), variable " << var_names[wc]
+    << " (residual " << worst << ", value " << wb->q[wc][wb->L.at(wi, wj, wk)] << ")";
+  return o.str();
+}
+
+void DualTimeSolver::check_finite(const std::string& where) const {
+  for (const Block& b : system_blocks()) {
+    const auto& L = b.L;
+    for (int k = 0; k < L.nk; ++k)
+      for (int j = 0; j < L.nj; ++j)
+        for (int i = 0; i < L.ni; ++i)
+          for (int c = 0; c < 4; ++c) {
+            const double v = b.q[c][L.at(i, j, k)];
+            if (!std::isfinite(v)) {
+              std::ostringstream o;
+              o << "diverged at " << where << ": block " << b.name << ", cell (" << i << ", " << j << ", " << k
+                << "), variable " << var_names[c] << " = " << v;
+              throw RunError(o.str());
+            }
+          }
+  }
+}
+
+}  // namespace flapsim::flow
