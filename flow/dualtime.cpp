@@ -28,6 +28,31 @@ double field_points(std::span<const Block> blocks) {
   return n;
 }
 
+struct NodeVar {
+  const Block* b = nullptr;
+  int i = 0, j = 0, k = 0, c = 0;
+};
+
+// The first non-finite q (blocks in order, then k, j, i, variable) at a node its block solves;
+// failing that, at any node. An overset receiver or hole only holds a copy of a donor's value:
+// a NaN there came from the donor block, which is the one to name.
+NodeVar first_nonfinite(std::span<const Block> blocks) {
+  NodeVar copy;
+  for (const Block& b : blocks) {
+    const auto& L = b.L;
+    for (int k = 0; k < L.nk; ++k)
+      for (int j = 0; j < L.nj; ++j)
+        for (int i = 0; i < L.ni; ++i)
+          for (int c = 0; c < 4; ++c) {
+            const long o = L.at(i, j, k);
+            if (std::isfinite(b.q[c][o])) continue;
+            if (field_node(b, o)) return {&b, i, j, k, c};
+            if (!copy.b) copy = {&b, i, j, k, c};
+          }
+  }
+  return copy;
+}
+
 }  // namespace
 
 TimeTerm bdf_time_term(long n, double dt, double dt_prev) {
@@ -119,21 +144,12 @@ std::string DualTimeSolver::worst_residual() const {
 }
 
 void DualTimeSolver::check_finite(const std::string& where) const {
-  for (const Block& b : system_blocks()) {
-    const auto& L = b.L;
-    for (int k = 0; k < L.nk; ++k)
-      for (int j = 0; j < L.nj; ++j)
-        for (int i = 0; i < L.ni; ++i)
-          for (int c = 0; c < 4; ++c) {
-            const double v = b.q[c][L.at(i, j, k)];
-            if (!std::isfinite(v)) {
-              std::ostringstream o;
-              o << "diverged at " << where << ": block " << b.name << ", cell (" << i << ", " << j << ", " << k
-                << "), variable " << var_names[c] << " = " << v;
-              throw RunError(o.str());
-            }
-          }
-  }
+  const NodeVar at = first_nonfinite(system_blocks());
+  if (!at.b) return;
+  std::ostringstream o;
+  o << "diverged at " << where << ": block " << at.b->name << ", cell (" << at.i << ", " << at.j << ", " << at.k
+    << "), variable " << var_names[at.c] << " = " << at.b->q[at.c][at.b->L.at(at.i, at.j, at.k)];
+  throw RunError(o.str());
 }
 
 }  // namespace flapsim::flow

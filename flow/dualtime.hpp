@@ -59,7 +59,8 @@ class DualTimeSolver {
   PseudoReport step(double dt, const PseudoControl& pc);
 
   // Throws RunError naming block, cell and variable of the first non-finite value (blocks in
-  // system order; `where` says when, with the pseudo-iteration).
+  // system order, nodes the block solves before overset receivers and holes, which only copy
+  // another block's values; `where` says when: step and pseudo-iteration).
   void check_finite(const std::string& where) const;
   // "block b, cell (i, j, k), variable v (residual, value)" of the largest |J R| over the field
   // nodes of every block.
