@@ -50,12 +50,12 @@ struct Flapping {
   double amplitude = 2.0, r2 = 1.35;   // Φ (rad), r₂ (c)
   double period() const { return 2 * amplitude * r2; }   // T = 1/n, n = U/(2Φ r₂), U = 1
   // Wing frame at rest (DESIGN.md frames): right x_w = y_E, z_w = −x_E; left x_w = −y_E, z_w = −x_E.
-  RigidState at(double t, int side, double root_y) const {
+  RigidMotion at(double t, int side, double root_y) const {
     const double w = 2 * std::numbers::pi / period(), phi = 0.5 * amplitude * std::sin(w * t) * side;
     const double dphi = 0.5 * amplitude * w * std::cos(w * t) * side, ddphi = -0.5 * amplitude * w * w * std::sin(w * t) * side;
     M3 R0 = side > 0 ? M3{{{0, 0, -1}, {1, 0, 0}, {0, -1, 0}}} : M3{{{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}}};
     M3 Rz{{{std::cos(phi), -std::sin(phi), 0}, {std::sin(phi), std::cos(phi), 0}, {0, 0, 1}}};
-    RigidState s;
+    RigidMotion s;
     s.R = mul(Rz, R0);
     s.X0 = {0, root_y * side, 0};
     s.omega = {0, 0, dphi};

@@ -115,20 +115,31 @@ Vec3 system_cm(const Insect& ins, double t, const BodyState& s) {
   return s.x + s.C_Eb() * s1 / ins.mass();
 }
 
-std::vector<WingFrame> wing_frames(const Insect& ins, double t, const BodyState& s) {
-  std::vector<WingFrame> out;
+RigidMotion body_frame(const BodyState& s, const Accel* rates) {
   const Mat3 C = s.C_Eb();
+  RigidMotion m;
+  m.R = to_array(C);
+  m.X0 = to_array(s.x);
+  m.V0 = to_array(Vec3(C * s.v));
+  m.omega = to_array(Vec3(C * s.w));
+  if (rates) {   // d/dt(C v) = C (v̇ + ω × v), d/dt(C ω) = C ω̇
+    m.A0 = to_array(Vec3(C * (rates->dv + s.w.cross(s.v))));
+    m.omega_dot = to_array(Vec3(C * rates->dw));
+  }
+  return m;
+}
+
+std::vector<RigidMotion> wing_frames(const Insect& ins, double t, const BodyState& s, const Accel* rates) {
+  const RigidMotion body = body_frame(s, rates);
+  std::vector<RigidMotion> out;
   for (const auto& w : ins.wings) {
-    WingPose p = w.pose(t);
-    WingFrame f;
-    f.C_bw = p.C;
-    f.root_b = w.hinge;
-    f.C_Ew = C * p.C;
-    f.root_E = s.x + C * w.hinge;
-    f.omega_rel_b = p.Omega;
-    f.omega_w = p.C.transpose() * (s.w + p.Omega);
-    f.root_velocity_E = C * (s.v + s.w.cross(w.hinge));
-    out.push_back(f);
+    const WingPose p = w.pose(t);
+    RigidMotion rel;   // wing -> body: fixed root, prescribed rotation (body axes)
+    rel.R = to_array(p.C);
+    rel.X0 = to_array(w.hinge);
+    rel.omega = to_array(p.Omega);
+    rel.omega_dot = to_array(p.dOmega);
+    out.push_back(compose(body, rel));
   }
   return out;
 }

@@ -6,6 +6,7 @@
 // wing weight). Quaternion attitude (body -> earth). All quantities non-dimensional.
 #include <vector>
 
+#include "common/rigid.hpp"
 #include "flight/insect.hpp"
 
 namespace flapsim::flight {
@@ -66,18 +67,11 @@ Vec3 system_cm(const Insect& ins, double t, const BodyState& s);
 // Time-varying total inertia about O (body axes).
 Mat3 inertia_about_O(const Insect& ins, double t);
 
-// What a flow solver needs to move a wing grid (kept in its wing frame): the rigid transform of
-// the wing frame to the body and to the earth, its angular velocity, and the velocity of its
-// origin (the wing root).
-struct WingFrame {
-  Mat3 C_bw;             // wing -> body
-  Vec3 root_b;           // root position, body axes
-  Mat3 C_Ew;             // wing -> earth
-  Vec3 root_E;           // root position, earth axes
-  Vec3 omega_rel_b;      // angular velocity relative to the body, body axes
-  Vec3 omega_w;          // absolute angular velocity, wing axes
-  Vec3 root_velocity_E;  // velocity of the root, earth axes
-};
-std::vector<WingFrame> wing_frames(const Insect& ins, double t, const BodyState& s);
+// What a flow solver needs to move a grid: the motion of the body frame in the earth frame
+// (x_E = x + C_Eb x_b; with rates, its acceleration from v̇ and ω̇) and per wing the motion of
+// the wing frame (origin at the wing root) in the earth frame, composed of the wing's
+// prescribed motion relative to the body and the body's motion. Earth axes throughout.
+RigidMotion body_frame(const BodyState& s, const Accel* rates = nullptr);
+std::vector<RigidMotion> wing_frames(const Insect& ins, double t, const BodyState& s, const Accel* rates = nullptr);
 
 }  // namespace flapsim::flight

@@ -26,29 +26,6 @@ const char* bc_name(Bc b) {
   return "?";
 }
 
-static std::array<double, 3> cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-std::array<double, 3> RigidState::velocity(const std::array<double, 3>& x) const {
-  std::array<double, 3> r{x[0] - X0[0], x[1] - X0[1], x[2] - X0[2]};
-  auto w = cross(omega, r);
-  return {V0[0] + w[0], V0[1] + w[1], V0[2] + w[2]};
-}
-
-std::array<double, 3> RigidState::acceleration(const std::array<double, 3>& x) const {
-  std::array<double, 3> r{x[0] - X0[0], x[1] - X0[1], x[2] - X0[2]};
-  auto a = cross(omega_dot, r);
-  auto c = cross(omega, cross(omega, r));
-  return {A0[0] + a[0] + c[0], A0[1] + a[1] + c[1], A0[2] + a[2] + c[2]};
-}
-
-bool RigidState::moving() const {
-  for (int c = 0; c < 3; ++c)
-    if (V0[c] != 0 || A0[c] != 0 || omega[c] != 0 || omega_dot[c] != 0) return true;
-  return false;
-}
-
 // Ghost filling along one direction for every line of a box-shaped array (used for the
 // 3-ghost coordinate box and for the 2-ghost field layout alike).
 template <class At>
@@ -239,18 +216,14 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
     b.pin = b.L.at((b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2);
   for (auto* f : {&b.q, &b.qn, &b.qnm1, &b.res, &b.dq}) *f = kernels::FieldSet(L, 4);
   b.r = kernels::FieldSet(L, 3);
-  apply_motion(b, RigidState{});
+  apply_motion(b, RigidMotion{});
   return b;
 }
 
-void apply_motion(Block& b, const RigidState& m) {
-  kernels::RigidTransform T;
-  for (int a = 0; a < 3; ++a) {
-    for (int c = 0; c < 3; ++c) T.R[a][c] = m.R[a][c];
-    T.X0[a] = m.X0[a];
-    T.V0[a] = m.V0[a];
-    T.omega[a] = m.omega[a];
-  }
+void apply_motion(Block& b, const RigidMotion& m) {
+  double R[9];
+  for (int a = 0; a < 3; ++a)
+    for (int c = 0; c < 3; ++c) R[3 * a + c] = m.R[a][c];
   const double* xb[3] = {b.xb[0], b.xb[1], b.xb[2]};
   const double* Sb[9];
   for (int c = 0; c < 9; ++c) Sb[c] = b.Sb[c];
@@ -266,7 +239,7 @@ void apply_motion(Block& b, const RigidState& m) {
     double* xo[3] = {x[0] + o, x[1] + o, x[2] + o};
     double* So[12];
     for (int c = 0; c < 12; ++c) So[c] = S[c] + o;
-    kernels::rigid_motion(kernels::arch{}, xbo, Sbo, T, xo, So, std::size_t(plane));
+    kernels::rigid_motion(kernels::arch{}, xbo, Sbo, R, m.X0.data(), m.V0.data(), m.omega.data(), xo, So, std::size_t(plane));
   });
   b.motion = m;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/rigid.hpp"   // RigidMotion: the block frame in the earth frame
 #include "kernels/field.hpp"
 #include "kernels/flux_fds_K.hpp"
 #include "kernels/grid.hpp"
@@ -21,17 +22,6 @@ const char* bc_name(Bc b);
 struct FaceBc {
   Bc type = Bc::dirichlet;
   std::array<double, 3> slip{0, 0, 0};   // wall: tangential velocity added to the grid motion (lid)
-};
-
-// Rigid motion at one instant: x = X0 + R x̂ (x̂ in the block frame), body angular velocity
-// Ω and Ω̇ in the earth frame (numerics.md §2.3, §9.1).
-struct RigidState {
-  std::array<double, 3> X0{0, 0, 0}, V0{0, 0, 0}, A0{0, 0, 0};
-  std::array<std::array<double, 3>, 3> R{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-  std::array<double, 3> omega{0, 0, 0}, omega_dot{0, 0, 0};
-  std::array<double, 3> velocity(const std::array<double, 3>& x) const;      // V0 + Ω×(x−X0)
-  std::array<double, 3> acceleration(const std::array<double, 3>& x) const;  // A0 + Ω̇×r + Ω×(Ω×r)
-  bool moving() const;
 };
 
 // Index of a face: 2·direction + side (0 low, 1 high).
@@ -60,7 +50,7 @@ struct Block {
   // projected onto the compatible space (R_p −= (1/J)·ΣR_p/Σ(1/J)) and the pressure level is
   // held by a uniform shift that keeps p at node `pin` fixed. -1: open domain.
   long pin = -1;
-  RigidState motion;       // at the current time level
+  RigidMotion motion;      // at the current time level (numerics.md §2.3, §9.1)
   // Overset mask per storage index (graph/overset.hpp): 1 field, 0 hole, -1 receiver. Only
   // field nodes are solved: residual norms skip the others and LU-SGS keeps their dq = 0.
   // Empty: every node is a field node (single-block runs).
@@ -83,7 +73,7 @@ Block make_block(const kernels::GridPoints& g, const std::array<FaceBc, 6>& bc, 
 
 // Places the block at a rigid state: x = X0 + R x̂, S = R Ŝ, S_t = −w·S with the analytic grid
 // velocity w (numerics.md §2.3).
-void apply_motion(Block& b, const RigidState& m);
+void apply_motion(Block& b, const RigidMotion& m);
 
 // Fills ghost layers of a 4-variable field set: periodic copies, mirror images at symmetry
 // faces, zero-gradient copies elsewhere (never read by the flux: near-boundary faces clamp).

@@ -13,8 +13,8 @@ bool PrescribedMotion::moving() const {
   return false;
 }
 
-RigidState PrescribedMotion::at(double t) const {
-  RigidState s;
+RigidMotion PrescribedMotion::at(double t) const {
+  RigidMotion s;
   for (int c = 0; c < 3; ++c) { s.X0[c] = center[c] + velocity[c] * t; s.V0[c] = velocity[c]; s.omega[c] = omega[c]; }
   double w = std::sqrt(omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
   if (w > 0) {   // Rodrigues: R = I + sinθ K + (1 − cosθ) K², θ = |Ω| t

@@ -19,7 +19,7 @@ namespace flapsim::flow {
 struct PrescribedMotion {
   std::array<double, 3> velocity{0, 0, 0}, omega{0, 0, 0}, center{0, 0, 0};
   bool moving() const;
-  RigidState at(double t) const;
+  RigidMotion at(double t) const;
 };
 
 struct PseudoControl {

@@ -13,12 +13,12 @@
 
 #include "flow/bc.hpp"
 #include "flow/flow_solver.hpp"
-#include "graph/overset.hpp"
+#include "graph/connectivity.hpp"
 #include "graph/pseudo_graph.hpp"
 
 namespace flapsim::graph {
 
-using MotionLaw = std::function<flow::RigidState(double t)>;
+using MotionLaw = std::function<RigidMotion(double t)>;
 
 struct MultiBlockSetup {
   std::vector<flow::Block> blocks;

@@ -8,16 +8,21 @@
 
 namespace flapsim::kernels {
 
-struct RigidTransform {
-  double R[3][3];
-  double X0[3], V0[3], omega[3];
-};
-
-// xb[3]: block-frame coordinates; Sb[9]: block-frame metrics (3d + c); x[3]: out; S[12]: out
-// (4d + c: S_x, S_y, S_z, S_t per direction).
+// xb[3]: block-frame coordinates; Sb[9]: block-frame metrics (3d + c); R[9]: rotation, row-major
+// (R[3r + c]); X0, V0, omega: origin, its velocity, angular velocity (common/rigid.hpp's
+// RigidMotion, as plain numbers); x[3]: out; S[12]: out (4d + c: S_x, S_y, S_z, S_t per direction).
 template <class Arch>
-void rigid_motion(Arch, const double* const xb[3], const double* const Sb[9], const RigidTransform& T,
-                  double* const x[3], double* const S[12], std::size_t n) {
+void rigid_motion(Arch, const double* const xb[3], const double* const Sb[9], const double* R_, const double* X0_,
+                  const double* V0_, const double* omega_, double* const x[3], double* const S[12], std::size_t n) {
+  struct {
+    double R[3][3], X0[3], V0[3], omega[3];
+  } T;   // a local copy: the outputs cannot alias it
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) T.R[a][c] = R_[3 * a + c];
+    T.X0[a] = X0_[a];
+    T.V0[a] = V0_[a];
+    T.omega[a] = omega_[a];
+  }
   simd_for<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     auto rot = [&](int c, V a, V b, V cc) { return V(T.R[c][0]) * a + V(T.R[c][1]) * b + V(T.R[c][2]) * cc; };

@@ -1,6 +1,8 @@
 #include "meshgen/boxes.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace flapsim::meshgen {
 
@@ -60,6 +62,51 @@ kernels::GridPoints sphere(const SphereSpec& s, std::string name) {
       }
     }
   }
+  return g;
+}
+
+std::vector<double> stretched_axis(double lo, double core_lo, double core_hi, double hi, double h, double ratio) {
+  std::vector<double> up, down;
+  const int nc = std::max(1, int(std::lround((core_hi - core_lo) / h)));
+  for (int m = 0; m <= nc; ++m) up.push_back(core_lo + (core_hi - core_lo) * m / nc);
+  const double hc = (core_hi - core_lo) / nc;
+  for (double x = core_hi, d = hc * ratio; x < hi - 1e-12;) {
+    x = (hi - x < 1.5 * d) ? hi : x + d;   // no sliver cell at the end
+    up.push_back(x);
+    d *= ratio;
+  }
+  for (double x = core_lo, d = hc * ratio; x > lo + 1e-12;) {
+    x = (x - lo < 1.5 * d) ? lo : x - d;
+    down.push_back(x);
+    d *= ratio;
+  }
+  std::vector<double> a(down.rbegin(), down.rend());
+  a.insert(a.end(), up.begin(), up.end());
+  return a;
+}
+
+kernels::GridPoints axes_grid(const std::array<std::vector<double>, 3>& ax, std::string name) {
+  kernels::GridPoints g(std::move(name), int(ax[0].size()), int(ax[1].size()), int(ax[2].size()));
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) g.set(i, j, k, {ax[0][std::size_t(i)], ax[1][std::size_t(j)], ax[2][std::size_t(k)]});
+  return g;
+}
+
+kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, double r1, double z0, double z1, double ratio) {
+  kernels::GridPoints g("cylinder", ni, nj, nk);
+  double sum = 0;
+  for (int j = 0; j < nj - 1; ++j) sum += std::pow(ratio, j);
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j) {
+      double acc = 0;
+      for (int m = 0; m < j; ++m) acc += std::pow(ratio, m);
+      const double r = r0 + (r1 - r0) * acc / sum;
+      for (int i = 0; i < ni; ++i) {
+        double th = -2 * std::numbers::pi * double(i % (ni - 1)) / double(ni - 1);   // clockwise: right-handed with z up
+        g.set(i, j, k, {r * std::cos(th), r * std::sin(th), z0 + (z1 - z0) * k / double(nk - 1)});
+      }
+    }
   return g;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // Verification grids: uniform / stretched / curved boxes (manufactured solutions, cavity,
-// Taylor-Green). All are right-handed (positive Jacobian) by construction.
+// Taylor-Green), Cartesian backgrounds of per-axis coordinates, and the sphere and cylinder
+// O-grids of the overset verifications. All are right-handed (positive Jacobian) by construction.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "kernels/grid.hpp"
 
@@ -43,5 +45,22 @@ struct SphereSpec {
 };
 
 kernels::GridPoints sphere(const SphereSpec& spec, std::string name = "sphere");
+
+}  // namespace flapsim::meshgen
+
+namespace flapsim::meshgen {
+
+// Node coordinates on [lo, hi]: uniform spacing h over [core_lo, core_hi], then spacings
+// growing by `ratio` per cell outwards, the last cell clipped to end exactly at lo / hi.
+std::vector<double> stretched_axis(double lo, double core_lo, double core_hi, double hi, double h, double ratio);
+
+// Cartesian grid of per-axis coordinates (i, j, k = x, y, z): a stretched background.
+kernels::GridPoints axes_grid(const std::array<std::vector<double>, 3>& ax, std::string name);
+
+// Cylindrical O-grid whose axis is z: i azimuth, periodic, clockwise seen from +z so the grid
+// is right-handed; j radial from r0 (the wall) to r1 in geometric layers of ratio `ratio`; k
+// axial from z0 to z1. An extruded 2-D body, so hole cutting, fringes and loads are checked in
+// 3-D at little cost.
+kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, double r1, double z0, double z1, double ratio = 1.1);
 
 }  // namespace flapsim::meshgen

@@ -11,7 +11,7 @@
 #include "common/json.hpp"
 #include "common/vtk.hpp"
 #include "flow/block.hpp"
-#include "graph/overset.hpp"
+#include "graph/connectivity.hpp"
 
 namespace flapsim::run {
 

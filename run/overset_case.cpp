@@ -10,7 +10,7 @@
 #include "flow/loads.hpp"
 #include "run/multiblock_output.hpp"
 #include "run/output.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 #include "meshgen/boxes.hpp"
 
 namespace flapsim::run {
@@ -61,10 +61,10 @@ OversetCase read_overset_case(Case& c) {
       std::array<std::vector<double>, 3> ax;
       for (int d = 0; d < 3; ++d) {
         if (!(lo[d] <= clo[d] && clo[d] < chi[d] && chi[d] <= hi[d])) b.fail("core_lo", "lo <= core_lo < core_hi <= hi on every axis", "axis " + std::to_string(d));
-        ax[std::size_t(d)] = graph::stretched_axis(lo[d], clo[d], chi[d], hi[d], h, ratio);
+        ax[std::size_t(d)] = meshgen::stretched_axis(lo[d], clo[d], chi[d], hi[d], h, ratio);
       }
       read_bc();
-      blk = flow::make_block(graph::axes_grid(ax, name), bc, oc.file);
+      blk = flow::make_block(meshgen::axes_grid(ax, name), bc, oc.file);
     } else if (type == "box") {
       meshgen::BoxSpec bs = read_box_spec(b, {33, 33, 33});
       read_bc();
@@ -78,7 +78,7 @@ OversetCase read_overset_case(Case& c) {
       if (ss.ni < 5 || ss.nk < 3 || ss.nj < 3) b.fail("points", "ni >= 5 (azimuth, the last repeats the first), nj >= 3, nk >= 3", "");
       if (!(ss.outer_radius > 0.5 + ss.first_layer * (ss.nj - 1)))
         b.fail("first_layer", "first_layer·(nj − 1) < outer_radius − 0.5 (geometric layers growing outwards)", std::to_string(ss.first_layer));
-      blk = graph::sphere_block(ss, true, oc.file);
+      blk = flow::sphere_block(ss, true, oc.file);
       of[3] = true;
     } else {   // cylinder O-grid about the z axis: wall at j = 0, overset outer face, symmetry ends
       auto n = read_positive3(b, "points", {65, 33, 5});
@@ -86,7 +86,7 @@ OversetCase read_overset_case(Case& c) {
       if (!(r1 > r0)) b.fail("outer_radius", "outer_radius > radius", std::to_string(r1));
       const double z0 = b.get("z_lo", 0.0), z1 = b.get("z_hi", 1.0);
       if (!(z1 > z0)) b.fail("z_hi", "z_hi > z_lo", std::to_string(z1));
-      blk = graph::cylinder_block(n[0], n[1], n[2], r0, r1, z0, z1, true, ratio, oc.file);
+      blk = flow::cylinder_block(n[0], n[1], n[2], r0, r1, z0, z1, true, ratio, oc.file);
       of[3] = true;
     }
     blk.name = name;

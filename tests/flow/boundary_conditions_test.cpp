@@ -7,11 +7,10 @@
 #include "common/error.hpp"
 #include "flow/bc.hpp"
 #include "flow/flow_solver.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 #include "meshgen/boxes.hpp"
 
 using namespace flapsim;
-using namespace flapsim::graph;
 using namespace flapsim::flow;
 
 namespace {

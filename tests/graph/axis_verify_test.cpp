@@ -11,8 +11,8 @@
 #include "flow/flow_solver.hpp"
 #include "tests/flow/free_stream.hpp"
 #include "flow/locate.hpp"
-#include "graph/overset.hpp"
-#include "graph/overset_grids.hpp"
+#include "graph/connectivity.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;

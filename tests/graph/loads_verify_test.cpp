@@ -11,10 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "flow/loads.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
-using namespace flapsim::graph;
 using namespace flapsim::flow;
 
 namespace {

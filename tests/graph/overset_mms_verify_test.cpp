@@ -12,7 +12,7 @@
 #include "graph/multiblock.hpp"
 #include "meshgen/boxes.hpp"
 #include "tests/flow/manufactured_solution.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
@@ -40,7 +40,7 @@ Errors solve(int n, double re) {
   PrescribedMotion rot;   // a fixed rotation about (1, 1, 1) by 0.4 rad, centred in the background
   const double a = 0.4 / std::sqrt(3.0);
   rot.omega = {a, a, a};
-  RigidState placed = rot.at(1.0);
+  RigidMotion placed = rot.at(1.0);
   placed.omega = {0, 0, 0};
   placed.X0 = {0.62, 0.68, 0.8};
   s.motion = {MotionLaw{}, [placed](double) { return placed; }};

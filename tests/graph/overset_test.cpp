@@ -17,10 +17,10 @@
 #include "flow/flow_solver.hpp"
 #include "flow/locate.hpp"
 #include "run/multiblock_output.hpp"
-#include "graph/overset.hpp"
+#include "graph/connectivity.hpp"
 #include "graph/pseudo_graph.hpp"
 #include "meshgen/boxes.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
@@ -37,7 +37,7 @@ P3 donor_point(const Block& b, const Donor& d) {   // earth-frame position of th
   return {interpolate(b.L, b.x[0], h), interpolate(b.L, b.x[1], h), interpolate(b.L, b.x[2], h)};
 }
 
-RigidState some_motion() {
+RigidMotion some_motion() {
   PrescribedMotion m;
   m.velocity = {0.2, -0.1, 0.05};
   m.omega = {0.3, -0.5, 0.9};
@@ -49,7 +49,7 @@ RigidState some_motion() {
 
 TEST(OversetDonorSearch, CartesianBlockIsAnalyticAndReproducesThePoint) {
   Block bg = background_block({21, 17, 13}, {-2, -1.5, -1}, {2, 1.5, 1}, 1.2, false);
-  RigidState m;
+  RigidMotion m;
   m.X0 = {0.3, -0.2, 0.1};   // the background translates
   apply_motion(bg, m);
   DonorSearch s(bg);
@@ -112,7 +112,7 @@ struct CylinderSystem {
   CylinderSystem(double shift = 0.0) {
     blocks.push_back(background_block({41, 41, 5}, {-3, -3, 0}, {3, 3, 0.4}, 0.8, true));
     blocks.push_back(cylinder_block(49, 17, 5, r0, 1.6, 0, 0.4));
-    RigidState m;
+    RigidMotion m;
     m.X0 = {shift, 0, 0};
     apply_motion(blocks[1], m);
   }
@@ -196,7 +196,7 @@ TEST(OversetHoles, NodesLeavingAHoleGetEveryTimeLevelInterpolated) {
       for (long o = 0; o < b.L.size; ++o)
         for (int c = 0; c < 4; ++c)
           (*f)[c][o] = b.name == "background" && b.iblank[std::size_t(o)] == ib_hole ? NAN : (f == &b.q ? 1.0 : f == &b.qn ? 2.0 : 3.0) + c;
-  RigidState m;
+  RigidMotion m;
   m.X0 = {0.3, 0.1, 0};   // the body moves: part of the hole opens
   apply_motion(S.blocks[1], m);
   C.update(S.blocks);
@@ -233,7 +233,7 @@ TEST(OversetDonorSearch, WalkFromHintsChoosesTheSameDonorsAsTheFullBinSearch) {
   for (const Block& b : S.blocks) ref.emplace_back(b);
   long checked = 0, from_curvilinear = 0;
   for (int step = 0; step < 4; ++step) {
-    RigidState m1, m2;
+    RigidMotion m1, m2;
     m1.X0 = {-0.9 + 0.03 * step, 0.02 * step, 0};
     m2.X0 = {0.9 - 0.02 * step, -0.01 * step, 0};
     const double a = 0.1 * step;   // the second body also turns

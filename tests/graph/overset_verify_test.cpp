@@ -5,7 +5,7 @@
 
 #include "graph/multiblock.hpp"
 #include "meshgen/boxes.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;

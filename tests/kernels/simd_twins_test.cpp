@@ -125,7 +125,8 @@ void check_all() {
   });
   EXPECT_LE(e, 1e-12) << "lusgs_line_coeffs";
 
-  RigidTransform T{{{0.36, 0.48, -0.8}, {-0.8, 0.6, 0.0}, {0.48, 0.64, 0.6}}, {0.1, -0.2, 0.3}, {0.5, 0.0, -0.1}, {0.2, -0.7, 0.4}};
+  const double R[9] = {0.36, 0.48, -0.8, -0.8, 0.6, 0.0, 0.48, 0.64, 0.6}, X0[3] = {0.1, -0.2, 0.3}, V0[3] = {0.5, 0.0, -0.1},
+               omega[3] = {0.2, -0.7, 0.4};
   e = compare<Arch>(15, d.size, [&](auto tag, auto& out) {
     const double* xb[3] = {d.p(0), d.p(1), d.p(2)};
     const double* Sb[9];
@@ -134,7 +135,7 @@ void check_all() {
     double* S[12];
     for (int k = 0; k < 3; ++k) x[k] = out[std::size_t(k)].data() + d.o0;
     for (int k = 0; k < 12; ++k) S[k] = out[std::size_t(3 + k)].data() + d.o0;
-    rigid_motion(tag, xb, Sb, T, x, S, std::size_t(n));
+    rigid_motion(tag, xb, Sb, R, X0, V0, omega, x, S, std::size_t(n));
   });
   EXPECT_LE(e, 1e-12) << "rigid_motion";
 

@@ -1,0 +1,38 @@
+#include "flow/verification_blocks.hpp"
+
+namespace flapsim::flow {
+
+namespace {
+// An O-grid's faces: periodic azimuth, wall or Dirichlet at j = 0, the overset face outside.
+std::array<FaceBc, 6> ogrid_faces(bool wall, Bc ends) {
+  std::array<FaceBc, 6> bc;
+  bc[0].type = bc[1].type = Bc::periodic;
+  bc[2].type = wall ? Bc::wall : Bc::dirichlet;
+  bc[3].type = Bc::dirichlet;   // overset face: receivers
+  bc[4].type = bc[5].type = ends;
+  return bc;
+}
+}  // namespace
+
+Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, double z1, bool wall, double ratio,
+                     const std::string& file) {
+  return make_block(meshgen::cylinder_ogrid(ni, nj, nk, r0, r1, z0, z1, ratio), ogrid_faces(wall, Bc::symmetry), file);
+}
+
+Block sphere_block(const meshgen::SphereSpec& s, bool wall, const std::string& file) {
+  return make_block(meshgen::sphere(s), ogrid_faces(wall, Bc::axis), file);
+}
+
+Block background_block(std::array<int, 3> n, std::array<double, 3> lo, std::array<double, 3> hi, double cluster, bool symmetric_z,
+                       const std::string& file) {
+  meshgen::BoxSpec s;
+  s.n = n;
+  s.lo = lo;
+  s.hi = hi;
+  s.cluster = {cluster, cluster, 0.0};
+  std::array<FaceBc, 6> bc;   // Dirichlet: boundary nodes hold their values
+  if (symmetric_z) bc[4].type = bc[5].type = Bc::symmetry;
+  return make_block(meshgen::box(s, "background"), bc, file);
+}
+
+}  // namespace flapsim::flow
