@@ -1,4 +1,4 @@
-// Overset connectivity and the multi-block pseudo-iteration (graph/overset.hpp,
+// Overset connectivity and the multi-block pseudo-iteration (graph/connectivity.hpp,
 // graph/multiblock.hpp) on the hawkmoth grid system 1 (cases/hawkmoth/hover-g1.toml; run from
 // the source folder or set FLAPSIM_CASE), both wings flapping: stroke rotation
 // φ = (Φ/2) sin(2π t/T) about the vertical body axis, Φ = 2 rad, T = 1/n with U = 2Φ n r₂ = 1,

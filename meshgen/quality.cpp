@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "common/rigid.hpp"   // cross, dot
+
 namespace flapsim::meshgen {
 
 namespace {
 using V = std::array<double, 3>;
 V sub(V a, V b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(V a, V b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V cross(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double norm(V a) { return std::sqrt(dot(a, a)); }
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 

@@ -1,4 +1,4 @@
-// Overset connectivity (graph/overset.hpp): donor search on a stretched Cartesian block
+// Overset connectivity (graph/connectivity.hpp): donor search on a stretched Cartesian block
 // (analytic) and on a moving curvilinear block (bins + Newton, warm start), hole cutting with
 // a margin, two fringe layers, orphans and their errors, exchange values.
 #include <unistd.h>
