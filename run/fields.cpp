@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "common/vtk.hpp"
-#include "graph/overset.hpp"
+#include "graph/connectivity.hpp"
 #include "run/output.hpp"
 
 namespace flapsim::run {

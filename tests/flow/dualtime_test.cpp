@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "graph/multiblock.hpp"
-#include "graph/overset_grids.hpp"
+#include "flow/verification_blocks.hpp"
 
 using namespace flapsim;
 using namespace flapsim::flow;
