@@ -163,7 +163,7 @@ void Connectivity::update(std::vector<flow::Block>& blocks) {
 }
 
 // Nodes that were holes and are back in the solution (field or receiver) get every stored
-// level interpolated from a donor (DESIGN.md "Lessons"): q, qn, qnm1.
+// level interpolated from a donor (docs/conventions.md "Lessons"): q, qn, qnm1.
 void Connectivity::reenter(std::vector<flow::Block>& blocks) {
   const int nb = int(blocks.size());
   stats_.reentered = 0;
