@@ -96,11 +96,11 @@ MultiBlockSetup hawkmoth(int threads) {
     OversetFaces of{};
     std::array<int, 2> wk{0, -1};
     if (mb.axes) {   // background: far field all round
-      for (auto& b : bc) b.type = Bc::farfield;
+      for (auto& b : bc) b.type = bc_kind("farfield");
       s.motion.emplace_back();
     } else {         // wing grid: O cut periodic, wall at j = 0, overset outer, root and tip faces
-      bc[0].type = bc[1].type = Bc::periodic;
-      bc[2].type = Bc::wall;
+      bc[0].type = bc[1].type = bc_kind("periodic");
+      bc[2].type = bc_kind("wall");
       of = {false, false, false, true, true, true};
       wk = {mb.wall.k0, mb.wall.k1};
       open_sheet(mb.grid);

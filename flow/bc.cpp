@@ -1,6 +1,8 @@
 #include "flow/bc.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -37,8 +39,9 @@ double dp_tangential(const Block& b, long o, int t, int jt) {
   return lo_ok ? p[o] - p[o - s] : p[o + s] - p[o];
 }
 
-void wall(Block& b, int d, int side, const FaceBc& fb) {
+void wall(Block& b, int d, int side, const BcContext&) {
   // velocity: u = w (rigid grid motion) + slip
+  const FaceBc& fb = b.bc[std::size_t(face_id(d, side))];
   for_face(b, d, side, [&](long o, long, int, int, int, int) {
     std::array<double, 3> x{b.x[0][o], b.x[1][o], b.x[2][o]};
     auto w = b.motion.velocity(x);
@@ -46,10 +49,11 @@ void wall(Block& b, int d, int side, const FaceBc& fb) {
   });
 }
 
-void wall_pressure(Block& b, int d, int side, std::vector<double>& scratch) {
+void wall_pressure(Block& b, int d, int side, const BcContext& ctx) {
   // (S^d·S^d) p_d + Σ_t (S^d·S^t) p_t = −(S^d·a_w)/J, p_d one-sided 2nd order (numerics.md §9.1).
   // Tangential derivatives read neighbouring wall nodes, so the new values go to a buffer first
   // (Jacobi over the face): the result does not depend on the thread count.
+  std::vector<double>& scratch = ctx.scratch;
   const bool accel = b.motion.moving();
   const auto& L = b.L;
   const int a = (d + 1) % 3, c = (d + 2) % 3, na = L.n(a);
@@ -75,13 +79,15 @@ void wall_pressure(Block& b, int d, int side, std::vector<double>& scratch) {
   });
 }
 
-void farfield(Block& b, int d, int side, const FlowParams& prm, const FarState& far) {
+void farfield(Block& b, int d, int side, const BcContext& ctx) {
   // Linearised characteristics (numerics.md §9.4), here with the grid velocity w of a moving
   // far-field face (numerics.md §9.4 covers w = 0 only; derived for this code from the normal
   // Jacobian of E = (βΘ, u U + n p), U = Θ − w_n, about the interior state): for (p, u_n)
   // λ± = h ± c, h = Θ − w_n/2, c² = h² + β, invariants p + λ u_n; the double wave λ = U moves
   // the tangential velocity with t·u − t·u_r (p + U u_n)/(β + UΘ) (left eigenvector), upwind by
   // the sign of U. For w = 0 this is the static eigen-structure of §9.4 exactly.
+  const FlowParams& prm = ctx.prm;
+  const FarState& far = ctx.far;
   for_face(b, d, side, [&](long o, long in, int, int, int, int) {
     double nx = b.S[4 * d][o], ny = b.S[4 * d + 1][o], nz = b.S[4 * d + 2][o];
     if (nx == 0 && ny == 0 && nz == 0) return;   // on an axis: the axis BC sets the node
@@ -109,7 +115,7 @@ void farfield(Block& b, int d, int side, const FlowParams& prm, const FarState& 
   });
 }
 
-void symmetry(Block& b, int d, int side) {
+void symmetry(Block& b, int d, int side, const BcContext&) {
   for_face(b, d, side, [&](long o, long, int, int, int, int) {
     double nx = b.S[4 * d][o], ny = b.S[4 * d + 1][o], nz = b.S[4 * d + 2][o];
     if (nx == 0 && ny == 0 && nz == 0) return;   // on an axis: the axis BC sets the node
@@ -125,7 +131,8 @@ void symmetry(Block& b, int d, int side) {
 // radius ρ about the axis, so its mean cancels the terms linear in the transverse offset and
 // q_axis = mean + O(ρ²) (docs/numerics.md, "Axis"). Cartesian velocity components are averaged as they
 // are: a transverse velocity on the axis must vanish in axisymmetric flow, and does.
-void axis(Block& b, int d, int side, int ring) {
+void axis(Block& b, int d, int side, const BcContext&) {
+  const int ring = b.ring[std::size_t(face_id(d, side))];
   const auto& L = b.L;
   const int t = 3 - d - ring, e = side == 0 ? 0 : L.n(d) - 1;
   const long in = (side == 0 ? 1 : -1) * L.stride(d), sr = L.stride(ring);
@@ -135,8 +142,8 @@ void axis(Block& b, int d, int side, int ring) {
     idx[d] = e; idx[t] = jt; idx[ring] = 0;
     const long o = L.at(idx[0], idx[1], idx[2]);
     // on a wall-axis corner the velocity keeps its no-slip value; p comes from the wall ring
-    const bool on_wall = (jt == 0 && b.bc[std::size_t(face_id(t, 0))].type == Bc::wall) ||
-                         (jt == L.n(t) - 1 && b.bc[std::size_t(face_id(t, 1))].type == Bc::wall);
+    const bool on_wall = (jt == 0 && b.bc[std::size_t(face_id(t, 0))].type->solid) ||
+                         (jt == L.n(t) - 1 && b.bc[std::size_t(face_id(t, 1))].type->solid);
     for (int c = 0; c < (on_wall ? 1 : 4); ++c) {
       double* q = b.q[c];
       double m = 0;
@@ -147,25 +154,45 @@ void axis(Block& b, int d, int side, int ring) {
   });
 }
 
+// The table: one row per kind of face (fields: flow/bc_kind.hpp). Constant-initialised, so
+// blocks built during static initialisation already see it.
+//   name         solved reach ghost                 holds_p solid  collapsed values    after_ghosts   last
+constexpr BcKind table[] = {
+  {"wall",      false, 0, Ghost::extrapolate, false, true,  false, wall,     wall_pressure, nullptr},
+  {"farfield",  false, 0, Ghost::extrapolate, true,  false, false, farfield, nullptr,       nullptr},
+  {"symmetry",  true,  1, Ghost::mirror,      false, false, false, symmetry, nullptr,       nullptr},
+  {"periodic",  true,  2, Ghost::periodic,    false, false, false, nullptr,  nullptr,       nullptr},
+  // boundary nodes keep the values they were given (exact solutions, overset receivers)
+  {"dirichlet", false, 0, Ghost::extrapolate, true,  false, false, nullptr,  nullptr,       nullptr},
+  // the pole of a spherical O-grid: after the wall pressure, so a wall-axis corner's ring holds
+  // its new wall values
+  {"axis",      false, 0, Ghost::extrapolate, false, false, true,  nullptr,  nullptr,       axis},
+};
+
 }  // namespace
 
-void apply_bcs(Block& b, const FlowParams& prm, const FarState& far) {
-  for (int f = 0; f < 6; ++f) {
-    int d = f / 2, side = f % 2;
-    switch (b.bc[f].type) {
-      case Bc::wall: wall(b, d, side, b.bc[f]); break;
-      case Bc::farfield: farfield(b, d, side, prm, far); break;
-      case Bc::symmetry: symmetry(b, d, side); break;
-      case Bc::periodic: case Bc::dirichlet: case Bc::axis: break;
-    }
+std::span<const BcKind> bc_kinds() { return table; }
+
+Bc bc_kind(std::string_view name) {
+  std::string names;
+  for (const BcKind& k : table) {
+    if (name == k.name) return &k;
+    names += std::string(names.empty() ? "" : ", ") + k.name;
   }
-  fill_ghosts(b, b.q);   // tangential pressure derivatives below may read periodic ghosts
+  throw std::invalid_argument("no boundary condition \"" + std::string(name) + "\" (known: " + names + ")");
+}
+
+void apply_bcs(Block& b, const FlowParams& prm, const FarState& far) {
   static thread_local std::vector<double> scratch;
-  for (int f = 0; f < 6; ++f)
-    if (b.bc[f].type == Bc::wall) wall_pressure(b, f / 2, f % 2, scratch);
-  // after the wall pressure: the ring next to a wall-axis corner holds its new wall values
-  for (int f = 0; f < 6; ++f)
-    if (b.bc[f].type == Bc::axis) axis(b, f / 2, f % 2, b.ring[std::size_t(f)]);
+  const BcContext ctx{prm, far, scratch};
+  auto pass = [&](BcApply BcKind::*fn) {
+    for (int f = 0; f < 6; ++f)
+      if (BcApply a = b.bc[std::size_t(f)].type->*fn) a(b, f / 2, f % 2, ctx);
+  };
+  pass(&BcKind::values);
+  fill_ghosts(b, b.q);   // tangential pressure derivatives in pass 2 may read periodic ghosts
+  pass(&BcKind::after_ghosts);
+  pass(&BcKind::last);
   fill_ghosts(b, b.q);
 }
 

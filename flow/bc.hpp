@@ -1,8 +1,9 @@
 #pragma once
-// Boundary conditions applied after every pseudo-iteration (explicit, numerics.md §9): moving
-// no-slip walls with the wall pressure from the normal momentum equation, characteristic far
-// field (with the grid velocity of a moving far-field face), symmetry, axis (ring means at
-// collapsed pole lines); then the ghost layers (periodic copies, mirror images).
+// Boundary conditions applied after every pseudo-iteration (explicit, numerics.md §9), each face
+// by its row of the table in bc.cpp (flow/bc_kind.hpp): moving no-slip walls with the wall
+// pressure from the normal momentum equation, characteristic far field (with the grid velocity
+// of a moving far-field face), symmetry, axis (ring means at collapsed pole lines); then the
+// ghost layers (periodic copies, mirror images).
 #include <array>
 
 #include "flow/block.hpp"

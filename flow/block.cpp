@@ -14,18 +14,6 @@ namespace flapsim::flow {
 
 using kernels::Layout;
 
-const char* bc_name(Bc b) {
-  switch (b) {
-    case Bc::wall: return "wall";
-    case Bc::farfield: return "farfield";
-    case Bc::symmetry: return "symmetry";
-    case Bc::periodic: return "periodic";
-    case Bc::dirichlet: return "dirichlet";
-    case Bc::axis: return "axis";
-  }
-  return "?";
-}
-
 static std::array<double, 3> cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -66,7 +54,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
   int n[3] = {gp.ni, gp.nj, gp.nk};
   int ng0[3] = {gp.ni, gp.nj, gp.nk};
   for (int d = 0; d < 3; ++d) {
-    bool per_lo = bc[face_id(d, 0)].type == Bc::periodic, per_hi = bc[face_id(d, 1)].type == Bc::periodic;
+    bool per_lo = bc[face_id(d, 0)].type->ghost == Ghost::periodic, per_hi = bc[face_id(d, 1)].type->ghost == Ghost::periodic;
     if (per_lo != per_hi)
       throw InputError(file, "bc", "periodic on both faces of a direction (block " + gp.name + ", direction " + std::to_string(d) + ")");
     if (per_lo) {
@@ -91,7 +79,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
     ext = std::max(ext, hi - lo);
   }
   for (int f = 0; f < 6; ++f) {
-    if (bc[std::size_t(f)].type != Bc::axis) continue;
+    if (!bc[std::size_t(f)].type->collapsed) continue;
     const int d = f / 2, edge = f % 2 == 0 ? 0 : ng0[d] - 1;
     for (int a : {(d + 1) % 3, (d + 2) % 3}) {
       const int t = 3 - d - a;
@@ -107,7 +95,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
         }
       if (collapsed) { b.ring[std::size_t(f)] = a; break; }
     }
-    if (b.ring[std::size_t(f)] < 0 || !(bc[std::size_t(face_id(b.ring[std::size_t(f)], 0))].type == Bc::periodic))
+    if (b.ring[std::size_t(f)] < 0 || bc[std::size_t(face_id(b.ring[std::size_t(f)], 0))].type->ghost != Ghost::periodic)
       throw InputError(file, "bc", std::string("an axis face whose nodes collapse along a periodic direction (block ") + gp.name + ", face " +
                                        std::to_string(f) + ")");
   }
@@ -133,10 +121,10 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
     for_lines(d, n, G, [&](int a, int ja, int bb, int jb) {
       auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return std::size_t(box.at(idx[0], idx[1], idx[2])); };
       for (int side = 0; side < 2; ++side) {
-        Bc t = bc[face_id(d, side)].type;
+        const Ghost t = bc[face_id(d, side)].type->ghost;
         int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
         std::array<double, 3> nrm{0, 0, 0};
-        if (t == Bc::symmetry) {   // plane normal from the first grid line off the plane
+        if (t == Ghost::mirror) {   // plane normal from the first grid line off the plane
           double s = 0;
           for (int c = 0; c < 3; ++c) { nrm[c] = X[c][at(edge - dirn)] - X[c][at(edge)]; s += nrm[c] * nrm[c]; }
           for (auto& v : nrm) v /= std::sqrt(s);
@@ -145,8 +133,8 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
           int m = edge + dirn * g;
           for (int c = 0; c < 3; ++c) {
             double v;
-            if (t == Bc::periodic) v = X[c][at(side == 0 ? m + n[d] : m - n[d])] + (side == 0 ? -1 : 1) * b.period[d][c];
-            else if (t == Bc::symmetry) {
+            if (t == Ghost::periodic) v = X[c][at(side == 0 ? m + n[d] : m - n[d])] + (side == 0 ? -1 : 1) * b.period[d][c];
+            else if (t == Ghost::mirror) {
               double dd = 0;
               for (int e = 0; e < 3; ++e) dd += (X[e][at(edge - dirn * g)] - X[e][at(edge)]) * nrm[e];
               v = X[c][at(edge - dirn * g)] - 2 * dd * nrm[c];
@@ -226,14 +214,13 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
       b.geo[2 + p][o] = b.geo[0][o] * dot;
     }
   for (int d = 0; d < 3; ++d) {
-    auto dirichlet_like = [&](Bc t) { return t == Bc::wall || t == Bc::farfield || t == Bc::dirichlet || t == Bc::axis; };
-    b.lo[d] = dirichlet_like(bc[face_id(d, 0)].type) ? 1 : 0;
-    b.hi[d] = n[d] - (dirichlet_like(bc[face_id(d, 1)].type) ? 1 : 0);
+    b.lo[d] = bc[face_id(d, 0)].type->solved ? 0 : 1;
+    b.hi[d] = n[d] - (bc[face_id(d, 1)].type->solved ? 0 : 1);
   }
   bool closed = false, open = false;
   for (auto& f : bc) {
-    closed = closed || f.type == Bc::wall;
-    open = open || f.type == Bc::farfield || f.type == Bc::dirichlet;
+    closed = closed || f.type->solid;
+    open = open || f.type->holds_pressure;
   }
   if (closed && !open)
     b.pin = b.L.at((b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2);
@@ -278,21 +265,21 @@ void fill_ghosts(Block& b, kernels::FieldSet& f) {
     for_lines(d, n, 2, [&](int a, int ja, int bb, int jb) {
       auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return L.at(idx[0], idx[1], idx[2]); };
       for (int side = 0; side < 2; ++side) {
-        Bc t = b.bc[face_id(d, side)].type;
+        const Ghost t = b.bc[face_id(d, side)].type->ghost;
         int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
         long oe = at(edge);
         double nx = 0, ny = 0, nz = 0;
-        if (t == Bc::symmetry) {
+        if (t == Ghost::mirror) {
           nx = b.S[4 * d][oe]; ny = b.S[4 * d + 1][oe]; nz = b.S[4 * d + 2][oe];
           double s = std::sqrt(nx * nx + ny * ny + nz * nz);
           nx /= s; ny /= s; nz /= s;
         }
         for (int g = 1; g <= 2; ++g) {
           long og = at(edge + dirn * g);
-          long src = t == Bc::periodic ? at(side == 0 ? n[d] - g : g - 1)
-                   : t == Bc::symmetry ? at(edge - dirn * g) : oe;
+          long src = t == Ghost::periodic ? at(side == 0 ? n[d] - g : g - 1)
+                   : t == Ghost::mirror ? at(edge - dirn * g) : oe;
           for (int c = 0; c < 4; ++c) f[c][og] = f[c][src];
-          if (t == Bc::symmetry) {
+          if (t == Ghost::mirror) {
             double un = f[1][og] * nx + f[2][og] * ny + f[3][og] * nz;
             f[1][og] -= 2 * un * nx; f[2][og] -= 2 * un * ny; f[3][og] -= 2 * un * nz;
           }

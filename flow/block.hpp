@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/bc_kind.hpp"
 #include "kernels/field.hpp"
 #include "kernels/flux_fds_K.hpp"
 #include "kernels/grid.hpp"
@@ -13,13 +14,9 @@
 
 namespace flapsim::flow {
 
-// axis: a face whose nodes collapse onto a line (the pole of a spherical O-grid): not solved;
-// the BC sets each axis node to the mean of the ring of first interior nodes (docs/numerics.md, "Axis").
-enum class Bc { wall, farfield, symmetry, periodic, dirichlet, axis };
-const char* bc_name(Bc b);
-
+// A face's boundary condition: its row of the BC table (flow/bc_kind.hpp) and the face's data.
 struct FaceBc {
-  Bc type = Bc::dirichlet;
+  Bc type = bc_kind("dirichlet");
   std::array<double, 3> slip{0, 0, 0};   // wall: tangential velocity added to the grid motion (lid)
 };
 
@@ -70,7 +67,7 @@ struct Block {
   kernels::Q4w qw(kernels::FieldSet& f, long o = 0) { return {f[0] + o, f[1] + o, f[2] + o, f[3] + o}; }
   kernels::Metric metric(int d, long o = 0) const { return {S[4 * d] + o, S[4 * d + 1] + o, S[4 * d + 2] + o, S[4 * d + 3] + o}; }
   kernels::ViscCoef visc(long o = 0) const { return {{geo[2] + o, geo[3] + o, geo[4] + o, geo[5] + o, geo[6] + o, geo[7] + o}}; }
-  bool periodic(int d) const { return bc[face_id(d, 0)].type == Bc::periodic; }
+  bool periodic(int d) const { return bc[face_id(d, 0)].type->ghost == Ghost::periodic; }
 };
 
 // Builds a block from grid points (a periodic direction's grid repeats its first point as its
@@ -85,8 +82,8 @@ Block make_block(const kernels::GridPoints& g, const std::array<FaceBc, 6>& bc, 
 // velocity w (numerics.md §2.3).
 void apply_motion(Block& b, const RigidState& m);
 
-// Fills ghost layers of a 4-variable field set: periodic copies, mirror images at symmetry
-// faces, zero-gradient copies elsewhere (never read by the flux: near-boundary faces clamp).
+// Fills ghost layers of a 4-variable field set by each face's ghost rule: periodic copies, mirror
+// images, zero-gradient copies (those are never read by the flux: near-boundary faces clamp).
 void fill_ghosts(Block& b, kernels::FieldSet& f);
 
 }  // namespace flapsim::flow

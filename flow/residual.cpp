@@ -36,9 +36,8 @@ struct FaceRows {
 // real face (second order next to physical boundaries, numerics.md §4.3 option (a)).
 void face_range(const Block& b, int d, int& flo, int& fhi) {
   const int n = b.L.n(d);
-  Bc lo = b.bc[face_id(d, 0)].type, hi = b.bc[face_id(d, 1)].type;
-  flo = lo == Bc::periodic ? -2 : lo == Bc::symmetry ? -1 : 0;
-  fhi = hi == Bc::periodic ? n : hi == Bc::symmetry ? n - 1 : n - 2;
+  flo = -b.bc[face_id(d, 0)].type->reach;
+  fhi = n - 2 + b.bc[face_id(d, 1)].type->reach;
 }
 
 FdsParams fds_params(const FlowParams& p) { return {p.beta, p.kappa, p.entropy}; }

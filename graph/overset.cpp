@@ -477,7 +477,7 @@ Connectivity::Connectivity(const std::vector<flow::Block>& blocks, std::vector<O
     const flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     for (int f = 0; f < 6; ++f) {
-      if (b.bc[std::size_t(f)].type != flow::Bc::wall) continue;
+      if (!b.bc[std::size_t(f)].type->solid) continue;
       const int d = f / 2, side = f % 2, a = (d + 1) % 3, c = (d + 2) % 3;
       Wall w;
       w.block = bi;

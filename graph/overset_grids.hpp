@@ -32,10 +32,10 @@ inline kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, dou
 inline flow::Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, double z1, bool wall = true,
                             double ratio = 1.1, const std::string& file = "test") {
   std::array<flow::FaceBc, 6> bc;
-  bc[0].type = bc[1].type = flow::Bc::periodic;
-  bc[2].type = wall ? flow::Bc::wall : flow::Bc::dirichlet;
-  bc[3].type = flow::Bc::dirichlet;   // overset face: receivers
-  bc[4].type = bc[5].type = flow::Bc::symmetry;
+  bc[0].type = bc[1].type = flow::bc_kind("periodic");
+  bc[2].type = wall ? flow::bc_kind("wall") : flow::bc_kind("dirichlet");
+  bc[3].type = flow::bc_kind("dirichlet");   // overset face: receivers
+  bc[4].type = bc[5].type = flow::bc_kind("symmetry");
   return flow::make_block(cylinder_ogrid(ni, nj, nk, r0, r1, z0, z1, ratio), bc, file);
 }
 
@@ -43,10 +43,10 @@ inline flow::Block cylinder_block(int ni, int nj, int nk, double r0, double r1, 
 // polar angle) with axis faces at the poles k = 0, nk − 1 and an overset (Dirichlet) outer face.
 inline flow::Block sphere_block(const meshgen::SphereSpec& s, bool wall = true, const std::string& file = "test") {
   std::array<flow::FaceBc, 6> bc;
-  bc[0].type = bc[1].type = flow::Bc::periodic;
-  bc[2].type = wall ? flow::Bc::wall : flow::Bc::dirichlet;
-  bc[3].type = flow::Bc::dirichlet;   // overset face: receivers
-  bc[4].type = bc[5].type = flow::Bc::axis;
+  bc[0].type = bc[1].type = flow::bc_kind("periodic");
+  bc[2].type = wall ? flow::bc_kind("wall") : flow::bc_kind("dirichlet");
+  bc[3].type = flow::bc_kind("dirichlet");   // overset face: receivers
+  bc[4].type = bc[5].type = flow::bc_kind("axis");
   return flow::make_block(meshgen::sphere(s), bc, file);
 }
 
@@ -58,7 +58,7 @@ inline flow::Block background_block(std::array<int, 3> n, std::array<double, 3> 
   s.hi = hi;
   s.cluster = {cluster, cluster, 0.0};
   std::array<flow::FaceBc, 6> bc;   // Dirichlet: boundary nodes hold their values
-  if (symmetric_z) bc[4].type = bc[5].type = flow::Bc::symmetry;
+  if (symmetric_z) bc[4].type = bc[5].type = flow::bc_kind("symmetry");
   return flow::make_block(meshgen::box(s, "background"), bc, file);
 }
 

@@ -16,19 +16,23 @@ std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<
   return {int(v[0]), int(v[1]), int(v[2])};
 }
 
-static flow::FaceBc read_face(const Section& bc, const char* key) {
-  flow::FaceBc f;
-  std::string type;
-  if (bc.is_table(key)) {
-    Section t = bc.sub(key);
-    type = t.choice("type", "wall", {"wall", "farfield", "symmetry", "periodic", "dirichlet"});
-    f.slip = t.get("velocity", std::array<double, 3>{0, 0, 0});
-  } else {
-    type = bc.choice(key, "wall", {"wall", "farfield", "symmetry", "periodic", "dirichlet"});
+std::string read_face(const Section& bc, const char* key, const char* def, flow::FaceBc& f,
+                      std::initializer_list<FaceMarker> markers) {
+  const bool table = bc.is_table(key);
+  const Section at = table ? bc.sub(key) : bc;
+  const char* k = table ? "type" : key;
+  const std::string name = at.get(k, def);
+  if (table) f.slip = at.get("velocity", std::array<double, 3>{0, 0, 0});
+  std::string names;
+  for (const FaceMarker& m : markers) {
+    if (name == m.name) { f.type = flow::bc_kind(m.as); return name; }
+    names += std::string(names.empty() ? "" : ", ") + "\"" + m.name + "\"";
   }
-  f.type = type == "wall" ? flow::Bc::wall : type == "farfield" ? flow::Bc::farfield : type == "symmetry" ? flow::Bc::symmetry
-         : type == "periodic" ? flow::Bc::periodic : flow::Bc::dirichlet;
-  return f;
+  for (const flow::BcKind& r : flow::bc_kinds()) {
+    if (name == r.name) { f.type = &r; return name; }
+    names += std::string(names.empty() ? "" : ", ") + "\"" + r.name + "\"";
+  }
+  at.fail(k, "one of " + names, "\"" + name + "\"");
 }
 
 meshgen::BoxSpec read_box_spec(const Section& g, std::array<int, 3> default_points) {
@@ -93,7 +97,7 @@ FlowCase read_flow_case(Case& c) {
 
   Section bc = root.sub("bc");
   const char* faces[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
-  for (int f = 0; f < 6; ++f) fc.bc[std::size_t(f)] = read_face(bc, faces[f]);
+  for (int f = 0; f < 6; ++f) read_face(bc, faces[f], DefaultFace::single_block, fc.bc[std::size_t(f)]);
 
   static_cast<FlowControls&>(fc) = read_flow_controls(root);
   Section mo = root.sub("motion");

@@ -1,6 +1,7 @@
 #pragma once
 // A flow case read from its TOML file (docs/cases.md lists every key and its default).
 #include <array>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,24 @@ struct FlowCase : FlowControls {
 // cluster, wave) of the table `s`.
 std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def);
 meshgen::BoxSpec read_box_spec(const Section& s, std::array<int, 3> default_points);
+
+// The face a case leaves unsaid, per kind of case (docs/cases.md): a single-block case has always
+// been a closed box; an overset block's face keeps its values (a background's outer face).
+struct DefaultFace {
+  static constexpr const char* single_block = "wall";
+  static constexpr const char* overset = "dirichlet";
+};
+// A face name a kind of case gives a meaning of its own, read as a row of the BC table (an
+// overset block's "overset" face is a Dirichlet face whose outer layers are receivers).
+struct FaceMarker {
+  const char* name;
+  const char* as;
+};
+// One face of a [bc] table, the same names in every kind of case: a name of the BC table
+// (flow/bc.cpp) or {type = name, velocity = [u, v, w]} (a wall's slip velocity). Sets `f`,
+// returns the name read (a marker's own name); InputError naming the key and the names otherwise.
+std::string read_face(const Section& bc, const char* key, const char* def, flow::FaceBc& f,
+                      std::initializer_list<FaceMarker> markers = {});
 
 // True if the case is a flow case (it has a [flow] table).
 bool is_flow_case(const Case& c);

@@ -21,11 +21,6 @@ namespace {
 
 const char* face_names[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
 
-flow::Bc bc_of(const std::string& t) {
-  return t == "wall" ? flow::Bc::wall : t == "farfield" ? flow::Bc::farfield : t == "symmetry" ? flow::Bc::symmetry : t == "periodic" ? flow::Bc::periodic
-       : t == "axis" ? flow::Bc::axis : flow::Bc::dirichlet;
-}
-
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3e", v);
@@ -47,11 +42,8 @@ OversetCase read_overset_case(Case& c) {
     std::array<flow::FaceBc, 6> bc;
     auto read_bc = [&] {
       Section bt = b.sub("bc");
-      for (int f = 0; f < 6; ++f) {   // "overset": Dirichlet face whose outer node layers are receivers
-        const std::string t = bt.choice(face_names[f], "dirichlet", {"wall", "farfield", "symmetry", "periodic", "dirichlet", "overset", "axis"});
-        bc[std::size_t(f)].type = bc_of(t);
-        of[std::size_t(f)] = t == "overset";
-      }
+      for (int f = 0; f < 6; ++f)   // "overset": Dirichlet face whose outer node layers are receivers
+        of[std::size_t(f)] = read_face(bt, face_names[f], DefaultFace::overset, bc[std::size_t(f)], {{"overset", "dirichlet"}}) == "overset";
     };
     if (type == "stretched") {   // uniform core, geometric stretching outside it, per axis
       const auto lo = b.get("lo", std::array<double, 3>{-20, -20, -20}), hi = b.get("hi", std::array<double, 3>{20, 20, 20});
@@ -144,7 +136,7 @@ int run_overset(OversetCase oc, const RunSetup& setup) {
   std::vector<int> walls;
   for (int b = 0; b < int(s.blocks().size()); ++b)
     for (auto& f : s.blocks()[std::size_t(b)].bc)
-      if (f.type == flow::Bc::wall) { walls.push_back(b); break; }
+      if (f.type->solid) { walls.push_back(b); break; }
   const double qa = 0.5 * oc.ref_area, qm = 0.5 * oc.ref_area * oc.ref_length;
   auto loads_now = [&] {   // per wall block, then the total (block order)
     std::vector<flow::Loads> l;

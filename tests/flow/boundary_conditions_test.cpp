@@ -20,7 +20,7 @@ FlowSolver cavity(Bc zface, int nk) {
   bs.n = {17, 17, nk};
   bs.hi = {1, 1, 0.1};
   std::array<FaceBc, 6> bc;
-  for (auto& f : bc) f.type = Bc::wall;
+  for (auto& f : bc) f.type = bc_kind("wall");
   bc[3].slip = {1, 0, 0};
   bc[4].type = bc[5].type = zface;
   FlowParams prm;
@@ -40,7 +40,7 @@ TEST(BoundaryConditions, SymmetryPlanesKeepATwoDimensionalFlowEqualToThePeriodic
   // A 2-D flow between two symmetry planes has no z-variation, so its steady state must equal
   // the periodic slab's (same in-plane stencil), with w = 0, to the convergence level. (During
   // the iterations the planes differ: the LU-SGS chunks split the slab along z.)
-  FlowSolver sym = cavity(Bc::symmetry, 3), per = cavity(Bc::periodic, 2);
+  FlowSolver sym = cavity(bc_kind("symmetry"), 3), per = cavity(bc_kind("periodic"), 2);
   const Block &a = sym.block(), &b = per.block();
   double du = 0, w = 0;
   for (int k = 0; k < a.L.nk; ++k)
@@ -68,8 +68,8 @@ TEST(BoundaryConditions, OGridCutPreservesUniformFlowOnAnAnnulus) {
         g.set(i, j, k, {r * std::cos(th), r * std::sin(th), 0.1 * k});
       }
   std::array<FaceBc, 6> bc;
-  bc[0].type = bc[1].type = Bc::periodic;
-  bc[4].type = bc[5].type = Bc::periodic;
+  bc[0].type = bc[1].type = bc_kind("periodic");
+  bc[4].type = bc[5].type = bc_kind("periodic");
   FlowParams prm;
   FlowSolver s(make_block(g, bc, "annulus"), prm, FarState{}, PrescribedMotion{}, 2);
   EXPECT_EQ(s.block().L.ni, ni - 1);
@@ -121,10 +121,10 @@ TEST(AxisBoundary, PoleFacesGetTheLimitsOfTheDegenerateMetrics) {
     for (int c = 0; c < 8; ++c) ASSERT_TRUE(std::isfinite(b.geo[c][o]));
   // Without the axis BC the collapsed poles are refused (1/J = 0), and an axis face must collapse.
   std::array<FaceBc, 6> bc;
-  bc[0].type = bc[1].type = Bc::periodic;
+  bc[0].type = bc[1].type = bc_kind("periodic");
   EXPECT_THROW(make_block(meshgen::sphere(ss), bc, "t"), InputError);
-  bc[2].type = Bc::axis;
-  bc[4].type = bc[5].type = Bc::axis;
+  bc[2].type = bc_kind("axis");
+  bc[4].type = bc[5].type = bc_kind("axis");
   EXPECT_THROW(make_block(meshgen::sphere(ss), bc, "t"), InputError);
 }
 

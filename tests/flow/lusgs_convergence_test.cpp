@@ -108,9 +108,9 @@ TEST(LusgsConvergence, PhysicalStepBeta100Within24PseudoIterations) {
   bs.cluster = {0.5, 0.5, 0.5};
   bs.wave = 0.04;
   std::array<FaceBc, 6> bc;
-  for (auto& f : bc) f.type = Bc::farfield;
-  bc[2].type = Bc::wall;
-  bc[3].type = Bc::wall;
+  for (auto& f : bc) f.type = bc_kind("farfield");
+  bc[2].type = bc_kind("wall");
+  bc[3].type = bc_kind("wall");
   bc[3].slip = {1, 0, 0};
   FlowParams prm;
   prm.re = 1000;

@@ -27,7 +27,7 @@ TgRun run(int n, double dt, double T, double re) {
   bs.n = {n + 1, n + 1, 2};            // periodic: the last point repeats the first
   bs.hi = {2 * PI, 2 * PI, 2 * PI / n};
   std::array<FaceBc, 6> bc;
-  for (auto& f : bc) f.type = Bc::periodic;
+  for (auto& f : bc) f.type = bc_kind("periodic");
   Block b = make_block(meshgen::box(bs, "tg"), bc, "taylor-green");
   FlowParams prm;
   prm.re = re;

@@ -46,10 +46,10 @@ TEST(OversetCase, SphereBlockHasWallOversetFaceAndAxisPoles) {
   EXPECT_EQ(b.L.ni, 16);   // the repeated seam point dropped
   EXPECT_EQ(b.L.nj, 13);
   EXPECT_EQ(b.L.nk, 15);
-  EXPECT_EQ(b.bc[0].type, Bc::periodic);
-  EXPECT_EQ(b.bc[2].type, Bc::wall);
-  EXPECT_EQ(b.bc[4].type, Bc::axis);
-  EXPECT_EQ(b.bc[5].type, Bc::axis);
+  EXPECT_EQ(b.bc[0].type, bc_kind("periodic"));
+  EXPECT_EQ(b.bc[2].type, bc_kind("wall"));
+  EXPECT_EQ(b.bc[4].type, bc_kind("axis"));
+  EXPECT_EQ(b.bc[5].type, bc_kind("axis"));
   EXPECT_TRUE(oc.setup.faces[1][3]);    // overset outer face
   EXPECT_FALSE(oc.setup.faces[1][2]);
   // outer radius from the centre: the last radial layer sits at r = 1.5
