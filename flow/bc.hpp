@@ -1,9 +1,7 @@
 #pragma once
 // Boundary conditions applied after every pseudo-iteration (explicit, numerics.md §9), each face
-// by its row of the table in bc.cpp (flow/bc_kind.hpp): moving no-slip walls with the wall
-// pressure from the normal momentum equation, characteristic far field (with the grid velocity
-// of a moving far-field face), symmetry, axis (ring means at collapsed pole lines); then the
-// ghost layers (periodic copies, mirror images).
+// by its row of the table in bc.cpp (flow/bc_kind.hpp; the kinds and what each sets are listed
+// there and in docs/numerics.md, "Boundary conditions"); then the ghost layers.
 #include <array>
 
 #include "flow/block.hpp"
