@@ -154,16 +154,15 @@ void axis(Block& b, int d, int side, const BcContext&) {
   });
 }
 
-// Pressure outlet (docs/numerics.md, "Outlet"), for the downwash leaving a hover domain. Where
-// the flow leaves (U = u·n − w_n >= 0, n outward, u the first interior node's): p = p∞ and the
-// velocity is extrapolated (zero gradient), so the jet passes without the back-pressure the far
-// field's u∞-characteristic puts on it. Where it enters (backflow: the entrainment at a jet's
-// edge), fluid comes from the far field at its total pressure: u_n extrapolated, tangential
-// velocity the far field's, p = p∞ + ½|u∞|² − ½|u|², so quiet surroundings can be drawn in
-// (p below p∞) and an inflow cannot carry swirl the far field does not have.
+// Pressure outlet (docs/numerics.md, "Outlet"), for the downwash leaving a hover domain. The
+// velocity is extrapolated (zero gradient: u = the first interior node's) and, with U = u·n − w_n
+// (n outward), the pressure is p = p∞ where the flow leaves (U >= 0), so a jet passes without the
+// back-pressure the far field's u∞-characteristic puts on it, and p = p∞ − ½U² where it enters
+// (backflow: the entrainment at a jet's edge), the pressure that draws fluid at rest at p∞ in
+// along the normal (Bernoulli). Both are continuous at U = 0: nodes where the flow direction
+// changes do not flip between two states, which stalls the pseudo-time convergence.
 void outflow(Block& b, int d, int side, const BcContext& ctx) {
-  const FarState& far = ctx.far;
-  const double p0 = far.p + 0.5 * (far.u[0] * far.u[0] + far.u[1] * far.u[1] + far.u[2] * far.u[2]);
+  const double pinf = ctx.far.p;
   for_face(b, d, side, [&](long o, long in, int, int, int, int) {
     double n[3] = {b.S[4 * d][o], b.S[4 * d + 1][o], b.S[4 * d + 2][o]};
     if (n[0] == 0 && n[1] == 0 && n[2] == 0) return;   // on an axis: the axis BC sets the node
@@ -171,20 +170,12 @@ void outflow(Block& b, int d, int side, const BcContext& ctx) {
     for (double& c : n) c *= s;
     const auto w = b.motion.velocity({b.x[0][o], b.x[1][o], b.x[2][o]});
     const long oi = o + in;
-    const double u[3] = {b.q[1][oi], b.q[2][oi], b.q[3][oi]};
-    const double un = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
-    if (un - (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) >= 0) {   // leaving
-      b.q[0][o] = far.p;
-      for (int c = 0; c < 3; ++c) b.q[1 + c][o] = u[c];
-      return;
-    }
-    const double uninf = n[0] * far.u[0] + n[1] * far.u[1] + n[2] * far.u[2];
-    double q2 = 0;
+    double U = 0;
     for (int c = 0; c < 3; ++c) {
-      b.q[1 + c][o] = un * n[c] + (far.u[c] - uninf * n[c]);
-      q2 += b.q[1 + c][o] * b.q[1 + c][o];
+      b.q[1 + c][o] = b.q[1 + c][oi];
+      U += n[c] * (b.q[1 + c][oi] - w[std::size_t(c)]);
     }
-    b.q[0][o] = p0 - 0.5 * q2;
+    b.q[0][o] = U >= 0 ? pinf : pinf - 0.5 * U * U;
   });
 }
 

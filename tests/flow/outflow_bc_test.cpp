@@ -10,11 +10,10 @@
 using namespace flapsim;
 using namespace flapsim::flow;
 
-TEST(OutflowBc, PressureIsFarFieldWhereFlowLeavesAndTotalPressureWhereItEnters) {
+TEST(OutflowBc, VelocityExtrapolatedPressureFarFieldWhereFlowLeavesAndDrawsFluidInWhereItEnters) {
   // Outlets on both x faces of a box (outward normals −x and +x), u changing sign along y so
-  // both faces have leaving and entering nodes. Leaving (u·n >= 0 at the first interior node):
-  // p = p∞ and u, v, w copied from that node. Entering: u_n copied, tangential velocity the far
-  // field's, p = p∞ + ½|u∞|² − ½|u_b|².
+  // both faces have leaving and entering nodes. Every node: u, v, w copied from the first
+  // interior node. Leaving (u·n >= 0): p = p∞. Entering: p = p∞ − ½(u·n)².
   meshgen::BoxSpec bs;
   bs.n = {9, 7, 2};
   bs.lo = {0, -1, 0};
@@ -37,7 +36,6 @@ TEST(OutflowBc, PressureIsFarFieldWhereFlowLeavesAndTotalPressureWhereItEnters) 
   for (long o = 0; o < b.L.size; ++o)
     for (int c = 0; c < 4; ++c) b.q[c][o] = field(c, b.x[0][o], b.x[1][o]);
   const FarState far{0.25, {0.2, -0.1, 0.05}};
-  const double p0 = far.p + 0.5 * (0.04 + 0.01 + 0.0025);
   FlowParams prm;
   apply_bcs(b, prm, far);
   int leaving = 0, entering = 0;
@@ -47,20 +45,16 @@ TEST(OutflowBc, PressureIsFarFieldWhereFlowLeavesAndTotalPressureWhereItEnters) 
     for (int j = 0; j < b.L.nj; ++j) {
       const long o = b.L.at(i, j, 0), oi = b.L.at(ii, j, 0);
       const double xi = b.x[0][oi], y = b.x[1][oi];
-      const double u = field(1, xi, y), v = field(2, xi, y), w = field(3, xi, y);
+      const double u = field(1, xi, y);
+      EXPECT_EQ(b.q[1][o], u);
+      EXPECT_EQ(b.q[2][o], field(2, xi, y));
+      EXPECT_EQ(b.q[3][o], field(3, xi, y));
       if (u * nx >= 0) {
         ++leaving;
         EXPECT_EQ(b.q[0][o], far.p);
-        EXPECT_EQ(b.q[1][o], u);
-        EXPECT_EQ(b.q[2][o], v);
-        EXPECT_EQ(b.q[3][o], w);
       } else {
         ++entering;
-        EXPECT_NEAR(b.q[1][o], u, 1e-15);
-        EXPECT_NEAR(b.q[2][o], far.u[1], 1e-15);
-        EXPECT_NEAR(b.q[3][o], far.u[2], 1e-15);
-        EXPECT_NEAR(b.q[0][o], p0 - 0.5 * (u * u + far.u[1] * far.u[1] + far.u[2] * far.u[2]), 1e-14);
-        EXPECT_LT(b.q[0][o], p0);       // drawn in: below the far field's total pressure
+        EXPECT_NEAR(b.q[0][o], far.p - 0.5 * u * u, 1e-15);
       }
     }
   }
