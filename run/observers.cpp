@@ -10,7 +10,7 @@ WallLoads::WallLoads(System& s, const LoadsReference& ref) : s_(s), ref_(ref) {
   const auto blocks = s.blocks();
   for (int b = 0; b < int(blocks.size()); ++b)
     for (const auto& f : blocks[std::size_t(b)].bc)
-      if (f.type == flow::Bc::wall) { walls_.push_back(b); break; }
+      if (f.type->solid) { walls_.push_back(b); break; }
   for (int b : walls_) names_.push_back(blocks[std::size_t(b)].name);
   names_.push_back("total");
   mean_.assign(names_.size(), std::array<double, 6>{});

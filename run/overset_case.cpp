@@ -13,11 +13,6 @@ namespace {
 
 const char* face_names[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
 
-flow::Bc bc_of(const std::string& t) {
-  return t == "wall" ? flow::Bc::wall : t == "farfield" ? flow::Bc::farfield : t == "symmetry" ? flow::Bc::symmetry : t == "periodic" ? flow::Bc::periodic
-       : t == "axis" ? flow::Bc::axis : flow::Bc::dirichlet;
-}
-
 }  // namespace
 
 OversetCase read_overset_case(Case& c) {
@@ -33,11 +28,8 @@ OversetCase read_overset_case(Case& c) {
     std::array<flow::FaceBc, 6> bc;
     auto read_bc = [&] {
       Section bt = b.sub("bc");
-      for (int f = 0; f < 6; ++f) {   // "overset": Dirichlet face whose outer node layers are receivers
-        const std::string t = bt.choice(face_names[f], "dirichlet", {"wall", "farfield", "symmetry", "periodic", "dirichlet", "overset", "axis"});
-        bc[std::size_t(f)].type = bc_of(t);
-        of[std::size_t(f)] = t == "overset";
-      }
+      for (int f = 0; f < 6; ++f)   // "overset": Dirichlet face whose outer node layers are receivers
+        of[std::size_t(f)] = read_face(bt, face_names[f], DefaultFace::overset, bc[std::size_t(f)], {{"overset", "dirichlet"}}) == "overset";
     };
     if (type == "stretched") {   // uniform core, geometric stretching outside it, per axis
       const auto lo = b.get("lo", std::array<double, 3>{-20, -20, -20}), hi = b.get("hi", std::array<double, 3>{20, 20, 20});
