@@ -43,7 +43,13 @@ struct Line {
 void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
   static tbb::enumerable_thread_specific<Line> tls;
   const Layout& L = b.L;
-  const int split = (b.hi[2] - b.lo[2] >= 2) ? 2 : 1;    // chunked direction
+  // Chunked direction: of j and k the one with more solved planes (ties: k), so the dropped
+  // coupling across the chunk interfaces touches the fewest nodes. Split along the few planes
+  // of an extruded quasi-2-D block, every node sat next to an interface and the explicit
+  // inter-plane coupling grew a spanwise mode until the steady run diverged (the overset
+  // cylinder at Re 40, docs/overset.md "Chunks across an extruded direction").
+  const int nj_solved = b.hi[1] - b.lo[1], nk_solved = b.hi[2] - b.lo[2];
+  const int split = (nk_solved >= 2 && nk_solved >= nj_solved) ? 2 : 1;
   const int slo = b.lo[split], shi = b.hi[split];
   const int nch = std::max(1, std::min(prm.chunks, shi - slo));
   const LusgsDiag diag0{{b.r[0], b.r[1], b.r[2]}, b.geo[1], 1.0 + 1.0 / prm.cfl, tt.b0};
