@@ -1,11 +1,17 @@
-// Steady flow past a circular cylinder at Re = 20 on an overset pair (an O-grid in a
-// stretched Cartesian background, cases/verify/cylinder-overset-re20.toml), end to end through
-// the case reader, hole cutting, exchange, flow graph and wall loads.
-// Tolerance: Cd within 3 % of 2.045 (Dennis & Chang 1970, steady Navier-Stokes solutions);
+// Steady flow past a circular cylinder on an overset pair (an O-grid to r = 2 D in a stretched
+// Cartesian background, cases/verify/cylinder-overset-re20.toml and -re40.toml), end to end
+// through the case reader, hole cutting, exchange, flow graph and wall loads.
+// Re = 20: Cd within 3 % of 2.045 (Dennis & Chang 1970, steady Navier-Stokes solutions);
 // published values at Re = 20 span 2.00 (Fornberg 1980) to 2.09 (Tritton 1959, experiment),
 // which the 3 % band covers. Lift is zero by symmetry (|Cl| <= 1e-3). Recirculation length
 // behind the cylinder L/D = 0.94 (Dennis & Chang 1970; Coutanceau & Bouard 1977 measured
 // 0.93): within 5 % (the wake closure is located on a 0.005 D sampling step).
+// Re = 40: the recirculation reaches past the O-grid into the background (the case that
+// diverged while the LU-SGS chunks split the three spanwise planes, docs/overset.md).
+// Cd within 3 % of 1.522 (Dennis & Chang 1970); Fornberg (1980) 1.498 is inside the band, and
+// the Re = 20 run on the same grids sits +1.1 % above its reference (grid and domain).
+// L/D between 2.24 (Fornberg 1980) and 2.345 (Dennis & Chang 1970), the spread of the
+// steady solutions, widened by 0.01 D each side (twice the sampling step).
 #include <unistd.h>
 
 #include <filesystem>
@@ -21,17 +27,27 @@ using namespace flapsim::graph;
 using namespace flapsim::flow;
 using namespace flapsim::run;
 
-TEST(OversetVerify, CylinderRe20DragAndWakeMatchDennisChang) {
-  Case c = Case::load(std::string(FLAPSIM_SOURCE_DIR) + "/cases/verify/cylinder-overset-re20.toml");
+namespace {
+
+// Runs a shipped case (2 threads), expects convergence and returns its summary.json.
+Json run_case(const std::string& file, const std::string& tag) {
+  Case c = Case::load(std::string(FLAPSIM_SOURCE_DIR) + "/" + file);
   OversetCase oc = read_overset_case(c);
   RunSetup rs;
-  rs.out = std::filesystem::temp_directory_path() / ("flapsim_ov_cyl_" + std::to_string(::getpid()));
+  rs.out = std::filesystem::temp_directory_path() / ("flapsim_ov_" + tag + "_" + std::to_string(::getpid()));
   rs.threads = 2;
   rs.quiet = true;
   EXPECT_EQ(run_overset(std::move(oc), rs), 0);   // converged
   std::ifstream f(rs.out / "summary.json");
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  Json j = Json::parse(text);
+  std::filesystem::remove_all(rs.out);
+  return Json::parse(text);
+}
+
+}  // namespace
+
+TEST(OversetVerify, CylinderRe20DragAndWakeMatchDennisChang) {
+  Json j = run_case("cases/verify/cylinder-overset-re20.toml", "cyl20");
   const auto& cf = j["loads"]["total"]["cf"].items();
   const double cd = cf[0].number(), cl = cf[1].number();
   std::printf("Cd = %.4f, Cl = %.2e, orphans %g\n", cd, cl, j["results"]["orphans"].number());
@@ -41,5 +57,19 @@ TEST(OversetVerify, CylinderRe20DragAndWakeMatchDennisChang) {
   const double lr = j["results"]["recirculation_end"]["cylinder"].number() - 0.5;
   std::printf("L/D = %.4f\n", lr);
   EXPECT_NEAR(lr, 0.94, 0.05 * 0.94);
-  std::filesystem::remove_all(rs.out);
+}
+
+TEST(OversetVerify, CylinderRe40WakeCrossingIntoTheBackgroundConvergesToDennisChangAndFornberg) {
+  Json j = run_case("cases/verify/cylinder-overset-re40.toml", "cyl40");
+  EXPECT_EQ(j["results"]["status"].string(), "converged");   // residual drop to the case tolerance
+  const auto& cf = j["loads"]["total"]["cf"].items();
+  const double cd = cf[0].number(), cl = cf[1].number();
+  const double x_end = j["results"]["recirculation_end"]["cylinder"].number();   // from the centre
+  std::printf("Cd = %.4f, Cl = %.2e, L/D = %.4f, %g iterations\n", cd, cl, x_end - 0.5, j["results"]["iterations"].number());
+  EXPECT_GT(x_end, 2.0 + 0.3);   // the bubble closes in the background, past the O-grid (r = 2) and its fringe
+  EXPECT_NEAR(cd, 1.522, 0.03 * 1.522);
+  EXPECT_LE(std::fabs(cl), 1e-3);
+  EXPECT_EQ(j["results"]["orphans"].number(), 0.0);
+  EXPECT_GE(x_end - 0.5, 2.24 - 0.01);
+  EXPECT_LE(x_end - 0.5, 2.345 + 0.01);
 }
