@@ -1,5 +1,5 @@
-// LU-SGS sweeps over a block (kernels/lusgs_K.hpp) on a fixed partition into chunks along the
-// outermost direction that has more than one solved node. Chunks sweep concurrently; the
+// LU-SGS sweeps over a block (kernels/lusgs_K.hpp) on a fixed partition into chunks along j or
+// k, whichever has more solved planes. Chunks sweep concurrently; the
 // coupling across a chunk interface is dropped from the left-hand side (block Jacobi), so the
 // result depends on the chunk count (a case parameter) and never on the thread count. With the
 // block split, solver.sweeps > 1 adds symmetric block Gauss–Seidel sweeps (docs/numerics.md).
