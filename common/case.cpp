@@ -43,8 +43,17 @@ Case Case::from_string(std::string_view text, std::string label) {
 Section Case::root() const { return Section(st_, &st_->doc, ""); }
 
 std::string Case::name() const {
+  // The name becomes a folder and file names under --out: a plain file name, so no case can
+  // write outside its output folder (no separator, not "." or "..", bounded, printable).
   std::string def = std::filesystem::path(st_->file).stem().string();
-  return root().sub("case").get("name", def.c_str());
+  const std::string n = root().sub("case").get("name", def.c_str());
+  bool plain = !n.empty() && n.size() <= 128 && n != "." && n != "..";
+  for (unsigned char ch : n) plain = plain && ch >= 0x20 && ch != 0x7f && ch != '/' && ch != '\\';
+  if (!plain)
+    throw InputError(st_->file, "case.name",
+                     "a plain file name of 1 to 128 printable characters, no '/' or '\\', not '.' or '..'",
+                     n.size() > 64 ? n.substr(0, 64) + "..." : n);
+  return n;
 }
 
 std::string Case::dump() const {

@@ -24,7 +24,11 @@ extern "C" void flapsim_on_sigint(int) {
   }
 }
 
-void install_interrupt_handler() { std::signal(SIGINT, flapsim_on_sigint); }
+// SIGTERM is what a batch scheduler sends before it kills a job: checkpoint as on Ctrl-C.
+void install_interrupt_handler() {
+  std::signal(SIGINT, flapsim_on_sigint);
+  std::signal(SIGTERM, flapsim_on_sigint);
+}
 bool interrupt_requested() { return g_interrupts.load(std::memory_order_relaxed) > 0; }
 void clear_interrupt() { g_interrupts = 0; }
 

@@ -1,4 +1,7 @@
 // Case files: typed reads, defaults, and the unknown-key / wrong-type errors (exit-2 contract).
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "common/case.hpp"
@@ -89,4 +92,23 @@ TEST(Case, WithNamesTheSetTableAndKeyForAPathThatCannotExist) {
       EXPECT_NE(std::string(e.what()).find("study.level[0].set"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(Case, NameThatWouldLeaveTheOutputFolderIsRejectedNamingTheKey) {
+  // case.name becomes out/<name>/ and checkpoint/field file names: a separator or ".." would
+  // write outside --out (issue 12, "Security").
+  for (const std::string& bad : std::vector<std::string>{"x/../../../escaped", "/tmp/abs", "..", "", "a\\b", std::string(5000, 'n')}) {
+    SCOPED_TRACE(bad.substr(0, 20));
+    auto c = Case::from_string("[case]\nname = \"" + bad + "\"\n", "evil.toml");
+    try {
+      (void)c.name();
+      FAIL() << "accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("evil.toml"), std::string::npos) << m;
+      EXPECT_NE(m.find("case.name"), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(Case::from_string("[case]\nname = \"hawkmoth-hover_g1.v2\"\n", "ok.toml").name(), "hawkmoth-hover_g1.v2");
+  EXPECT_EQ(Case::from_string("", "dir/plain.toml").name(), "plain");
 }

@@ -160,21 +160,24 @@ TEST(FlowRun, ResultsIndependentOfThreadCount) {
   EXPECT_TRUE(same_bytes(a.out / "checkpoint/restart.bin", b.out / "checkpoint/restart.bin"));
 }
 
-TEST(FlowRun, InterruptWritesCheckpointAndStops) {
-  run::RunSetup a;
-  a.out = out_dir("interrupt");
-  a.threads = 1;
-  a.quiet = true;
-  install_interrupt_handler();
-  std::raise(SIGINT);   // as if Ctrl-C came during the first step
-  int code = -1;
-  code = run::run_flow(unsteady_case(20), a);
-  clear_interrupt();
-  EXPECT_EQ(code, 1);
-  Json s = Json::parse(read_file(a.out / "summary.json"));
-  EXPECT_EQ(s.find("results")->find("status")->string(), "interrupted");
-  EXPECT_EQ(s.find("results")->find("steps")->number(), 1);
-  EXPECT_TRUE(fs::exists(a.out / "checkpoint/restart.bin"));
+TEST(FlowRun, InterruptOrTerminateWritesCheckpointAndStops) {
+  // Ctrl-C (SIGINT) and a batch scheduler's SIGTERM both end the run with a checkpoint.
+  for (int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    run::RunSetup a;
+    a.out = out_dir(sig == SIGINT ? "interrupt" : "terminate");
+    a.threads = 1;
+    a.quiet = true;
+    install_interrupt_handler();
+    std::raise(sig);   // as if the signal came during the first step
+    const int code = run::run_flow(unsteady_case(20), a);
+    clear_interrupt();
+    EXPECT_EQ(code, 1);
+    Json s = Json::parse(read_file(a.out / "summary.json"));
+    EXPECT_EQ(s.find("results")->find("status")->string(), "interrupted");
+    EXPECT_EQ(s.find("results")->find("steps")->number(), 1);
+    EXPECT_TRUE(fs::exists(a.out / "checkpoint/restart.bin"));
+  }
 }
 
 TEST(FlowRun, DivergenceNamesBlockCellVariableAndKeepsCheckpoint) {
