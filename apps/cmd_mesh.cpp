@@ -1,15 +1,20 @@
 // `flapsim mesh CASE.toml [--out DIR]`: builds the grid system of the case's [mesh] tables and
 // writes OUT/grids/ (grid.xyz Plot3D, <block>.vts with the quality arrays of meshgen/quality.hpp
 // QualityFields: cell data jacobian, skew_deg, point data stretching_ratio [i, j, k]; grid.vtm,
-// quality.json, planform.csv) and OUT/summary.json.
+// quality.json, planform.csv) and OUT/summary.json. An insect case that names its insect
+// ([flight] insect) has its wing grids written at their pose at t = 0 (coupling/insect_grids.hpp),
+// in the earth frame; `--frame wing` (or a case without [flight]) writes each wing grid in its
+// own wing frame (docs/meshgen.md, "Files").
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <optional>
 
 #include "apps/command.hpp"
 #include "common/case.hpp"
 #include "common/files.hpp"
 #include "common/vtk.hpp"
+#include "coupling/insect_grids.hpp"
 #include "meshgen/grid_io.hpp"
 #include "meshgen/mesh_case.hpp"
 
@@ -32,10 +37,12 @@ void mark_read(const Section& s, const toml::table& t, bool top) {
   }
 }
 
-int run_mesh(const std::string& case_file, const std::string& out_opt) {
+int run_mesh(const std::string& case_file, const std::string& out_opt, const std::string& frame) {
   Case c = Case::load(case_file);
   const auto t0 = std::chrono::steady_clock::now();
   meshgen::MeshCase m = meshgen::read_mesh_case(c);
+  std::optional<coupling::InsectMotion> insect;
+  if (m.kind == "insect" && frame == "earth") insect = coupling::read_insect_motion(c);
   mark_read(c.root(), toml::parse_file(case_file), true);
   c.check_all_used();
   const std::filesystem::path out = out_dir(out_opt, c.name()), grids = out / "grids";
@@ -43,6 +50,15 @@ int run_mesh(const std::string& case_file, const std::string& out_opt) {
 
   std::fprintf(stderr, "flapsim mesh: %s (%s)\n", c.name().c_str(), m.kind.c_str());
   meshgen::GridSystem sys = meshgen::build_grid_system(m);
+  std::string written = m.kind == "insect" ? "wing" : "grid";
+  if (insect) {
+    coupling::pose_grid_system(sys, m, *insect, 0.0);
+    written = "earth";
+    std::fprintf(stderr, "  wing grids at their pose at t = 0 (%s, earth frame)\n", insect->insect().name.c_str());
+  } else if (m.kind == "insect") {
+    std::fprintf(stderr, "  wing grids in their wing frames (%s)\n",
+                 frame == "wing" ? "--frame wing" : "the case names no insect: no [flight] insect key");
+  }
   const double t_gen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<const kernels::GridPoints*> ptrs;
@@ -51,6 +67,8 @@ int run_mesh(const std::string& case_file, const std::string& out_opt) {
   Json summary = summary_header("mesh", case_file, 1);
   summary["case"] = c.name();
   summary["kind"] = m.kind;
+  summary["frame"] = written;   // earth: wing grids at their pose at t = 0; wing: in the wing frames
+  if (insect) summary["insect"] = insect->insect().name;
   Json sblocks = Json::Array{};
   bool converged = true;
   for (const auto& b : sys.blocks) {
@@ -112,8 +130,11 @@ static Registration reg("mesh", "Generate the grid system of a case (Plot3D, VTK
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   sub.add_option("case", *file, "case file (TOML)")->required();
+  auto frame = std::make_shared<std::string>("earth");
   sub.add_option("--out", *out, "output folder (default out/<case-name>/)");
-  return std::function<int()>([file, out] { return run_mesh(*file, *out); });
+  sub.add_option("--frame", *frame, "insect grids: earth (wing grids at their pose at t = 0, default) or wing (each in its wing frame)")
+      ->check(CLI::IsMember({"earth", "wing"}));
+  return std::function<int()>([file, out, frame] { return run_mesh(*file, *out, *frame); });
 });
 
 }  // namespace flapsim::app

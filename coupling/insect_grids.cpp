@@ -1,0 +1,103 @@
+#include "coupling/insect_grids.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "flight/flight_case.hpp"
+
+namespace flapsim::coupling {
+
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
+
+std::optional<InsectMotion> read_insect_motion(const Case& c) {
+  if (!flight::is_flight_case(c)) return std::nullopt;
+  flight::FlightCase fc = flight::read_flight_case(c);
+  return InsectMotion(std::move(fc.insect), BodyMotion::tethered(fc.initial.x, fc.initial.q));
+}
+
+void check_planform(const meshgen::MeshCase& m, const flight::Insect& ins) {
+  const meshgen::Planform& p = m.planform;
+  const double R = p.moments().R, xm = 0.5 * (p.x_root() + p.x_tip());
+  const double x0 = -p.z_le(xm) / p.chord(xm);
+  for (const auto& w : ins.wings) {
+    if (std::abs(R - w.plan.R) > 0.005 * w.plan.R)
+      throw InputError(m.file, "mesh.planform.R",
+                       "the length of the insect's wing '" + w.name + "' within 0.5 % (" + num(w.plan.R) + " c, " + ins.file + ")",
+                       num(R) + " c");
+    if (std::abs(x0 - w.plan.x0) > 0.005)
+      throw InputError(m.file, "mesh.planform.pitch_axis",
+                       "the insect's axis_chord_fraction of wing '" + w.name + "' (" + num(w.plan.x0) + ", " + ins.file + ")",
+                       num(x0) + " at mid-span");
+  }
+}
+
+kernels::GridPoints mirror_wing_grid(const kernels::GridPoints& g) {
+  kernels::GridPoints out(g.name, g.ni, g.nj, g.nk);
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const auto p = g.at(g.ni - 1 - i, j, k);
+        out.set(i, j, k, {p[0], -p[1], p[2]});
+      }
+  return out;
+}
+
+InsectBlocks insect_blocks(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im) {
+  const flight::Insect& ins = im.insect();
+  check_planform(m, ins);
+  InsectBlocks out;
+  for (auto& b : sys.blocks) {
+    if (!b.wing) {   // the background
+      out.wing.push_back(-1);
+      out.motion.push_back(im.background_law());
+      continue;
+    }
+    const std::string name = b.grid.name.substr(std::string("wing_").size());
+    int iw = -1;
+    for (std::size_t i = 0; i < ins.wings.size(); ++i)
+      if (ins.wings[i].name == name) iw = int(i);
+    if (iw < 0) {
+      std::string known;
+      for (const auto& w : ins.wings) known += (known.empty() ? "" : ", ") + w.name;
+      throw InputError(m.file, "mesh.wings", "the names of the insect's wings (" + known + ", " + ins.file + ")", "'" + name + "'");
+    }
+    if (ins.wings[std::size_t(iw)].left) {
+      b.grid = mirror_wing_grid(b.grid);
+      b.wing->grid = b.grid;
+    }
+    out.wing.push_back(iw);
+    out.motion.push_back(im.wing_law(std::size_t(iw)));
+  }
+  return out;
+}
+
+void place(kernels::GridPoints& g, const RigidMotion& m) {
+  for (std::size_t n = 0; n < g.size(); ++n) {
+    const Array3 x = m.apply({g.x[n], g.y[n], g.z[n]});
+    g.x[n] = x[0];
+    g.y[n] = x[1];
+    g.z[n] = x[2];
+  }
+}
+
+void pose_grid_system(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im, double t) {
+  const InsectBlocks ib = insect_blocks(sys, m, im);
+  for (std::size_t b = 0; b < sys.blocks.size(); ++b) {
+    meshgen::Block& blk = sys.blocks[b];
+    const RigidMotion mo = ib.motion[b](t);
+    place(blk.grid, mo);
+    if (blk.wing) blk.wing->grid = blk.grid;
+    if (blk.axes)   // the background only translates: its axes shift with it
+      for (int d = 0; d < 3; ++d)
+        for (double& v : (*blk.axes)[std::size_t(d)]) v += mo.X0[std::size_t(d)];
+  }
+}
+
+}  // namespace flapsim::coupling

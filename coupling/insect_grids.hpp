@@ -1,0 +1,47 @@
+#pragma once
+// The insect's grid system (docs/coupling.md): which insect wing each wing grid carries, the
+// left wings' grids mirrored in their own frame, the motion of every block, and the grids
+// placed at their pose (what `flapsim mesh` writes).
+#include <optional>
+#include <vector>
+
+#include "common/case.hpp"
+#include "coupling/insect_motion.hpp"
+#include "graph/multiblock.hpp"
+#include "kernels/grid.hpp"
+#include "meshgen/mesh_case.hpp"
+
+namespace flapsim::coupling {
+
+// The insect a case names in its [flight] table (flight::read_flight_case: the insect file with
+// the case's [kinematics] values), its body held tethered at the [initial] position and
+// attitude (default: the origin, the hover attitude). nullopt for a case without [flight].
+std::optional<InsectMotion> read_insect_motion(const Case& c);
+
+// The mesh case's planform must be the insect's wing: length within 0.5 % (meshgen's unit is
+// S/R of the planform, flight's the tabulated mean chord; the dronefly's differ by 0.11 %,
+// docs/meshgen.md) and the pitch axis at mid-span within 0.005 of the chord of the insect's
+// axis_chord_fraction. InputError naming mesh.planform.R or mesh.planform.pitch_axis.
+void check_planform(const meshgen::MeshCase& m, const flight::Insect& ins);
+
+// The left wing's grid in its own frame: y_w → −y_w with i reversed (i' = ni − 1 − i), so the
+// grid is right-handed again, i still runs from the trailing edge over the dorsal side first,
+// and node (i, j, k) in the left wing frame P C P is the mirror image of the right wing's node.
+kernels::GridPoints mirror_wing_grid(const kernels::GridPoints& g);
+
+struct InsectBlocks {
+  std::vector<int> wing;                  // per block: the insect wing it carries, -1 background
+  std::vector<graph::MotionLaw> motion;   // per block
+};
+// Matches the wing blocks of an insect grid system to the insect's wings by name (block
+// wing_<name> carries wing <name>; InputError naming mesh.wings otherwise), checks the
+// planform, mirrors the left wings' grids (mirror_wing_grid) and gives each block its motion.
+InsectBlocks insect_blocks(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im);
+
+// Moves the points of g by m: x = X0 + R x̂.
+void place(kernels::GridPoints& g, const RigidMotion& m);
+
+// The grid system at its pose at time t (insect_blocks, then place every block).
+void pose_grid_system(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im, double t);
+
+}  // namespace flapsim::coupling

@@ -1,0 +1,48 @@
+#include "coupling/insect_motion.hpp"
+
+namespace flapsim::coupling {
+
+BodyMotion BodyMotion::tethered(const flight::Vec3& x, const flight::Quat& q) {
+  flight::BodyState s;
+  s.x = x;
+  s.q = q.normalized();
+  return {[s](double) { return s; }, {}};
+}
+
+RigidMotion InsectMotion::body(double t) const {
+  if (!body_.rates) return flight::body_frame(body_.state(t));
+  const flight::Accel a = body_.rates(t);
+  return flight::body_frame(body_.state(t), &a);
+}
+
+RigidMotion InsectMotion::wing(std::size_t i, double t) const {
+  // compose(body → earth, wing → body), the wing → body part from the kinematics' analytic rates.
+  const flight::BodyState s = body_.state(t);
+  std::vector<RigidMotion> w;
+  if (body_.rates) {
+    const flight::Accel a = body_.rates(t);
+    w = flight::wing_frames(ins_, t, s, &a);
+  } else {
+    w = flight::wing_frames(ins_, t, s);
+  }
+  return w.at(i);
+}
+
+RigidMotion InsectMotion::background(double t) const {
+  const RigidMotion b = body(t);
+  RigidMotion m;   // R = I, Ω = Ω̇ = 0: the translation of O only
+  m.X0 = b.X0;
+  m.V0 = b.V0;
+  m.A0 = b.A0;
+  return m;
+}
+
+graph::MotionLaw InsectMotion::wing_law(std::size_t i) const {
+  return [self = *this, i](double t) { return self.wing(i, t); };
+}
+
+graph::MotionLaw InsectMotion::background_law() const {
+  return [self = *this](double t) { return self.background(t); };
+}
+
+}  // namespace flapsim::coupling

@@ -1,0 +1,48 @@
+#pragma once
+// An insect as moving blocks (docs/coupling.md): the rigid motion, wing frame → earth, of every
+// wing grid and the motion of the background grid, from flight/'s kinematics and a body motion.
+// A wing grid lives in its own wing frame (meshgen/planform.hpp: origin at the root hinge, x_w
+// along the span, z_w along the chord to the trailing edge, unit c), so its block motion is the
+// wing frame's: x = X0 + R x̂ with R = C_Eb C_bw, X0 = x_O + C_Eb h (h the hinge), and the
+// velocities and rates from the kinematics' analytic angular rates (flight::wing_frames).
+#include <functional>
+#include <vector>
+
+#include "common/rigid.hpp"
+#include "flight/eom.hpp"
+#include "flight/insect.hpp"
+#include "graph/multiblock.hpp"
+
+namespace flapsim::coupling {
+
+// The body's motion in the earth frame: its state at t and the rates v̇, ω̇ of that state
+// (flight::Accel, body-frame derivatives of the body-axis components; empty: zero).
+struct BodyMotion {
+  std::function<flight::BodyState(double)> state;
+  std::function<flight::Accel(double)> rates;
+  // Tethered: the body held at position x (earth axes, c) and attitude q (body → earth; the
+  // identity is the hover attitude of docs/flight.md "Frames and units"), at rest.
+  static BodyMotion tethered(const flight::Vec3& x = flight::Vec3::Zero(),
+                             const flight::Quat& q = flight::Quat::Identity());
+};
+
+class InsectMotion {
+ public:
+  InsectMotion(flight::Insect insect, BodyMotion body) : ins_(std::move(insect)), body_(std::move(body)) {}
+  const flight::Insect& insect() const { return ins_; }
+  // The body frame → earth at t.
+  RigidMotion body(double t) const;
+  // Wing i (flight::Insect::wings order): its wing frame (and grid) → earth at t.
+  RigidMotion wing(std::size_t i, double t) const;
+  // The background grid (earth-aligned axes, generated with its origin at the body origin O):
+  // it translates with O and never rotates, X0 = x_O(t), R = I. At rest when tethered.
+  RigidMotion background(double t) const;
+  graph::MotionLaw wing_law(std::size_t i) const;
+  graph::MotionLaw background_law() const;
+
+ private:
+  flight::Insect ins_;
+  BodyMotion body_;
+};
+
+}  // namespace flapsim::coupling
