@@ -11,17 +11,20 @@ namespace flapsim::flow {
 
 namespace {
 
-// Visits the nodes of face (d, side): f(offset of the boundary node, inward stride, a, ja, b, jb).
+// Visits the nodes of face (d, side) that follow the row being applied (ctx.row; all of them
+// unless the face is split into sub-faces): f(offset of the boundary node, inward stride, a, ja, b, jb).
 template <class F>
-void for_face(const Block& b, int d, int side, F&& f) {
+void for_face(const Block& b, int d, int side, const BcContext& ctx, F&& f) {
   const auto& L = b.L;
   int a = (d + 1) % 3, c = (d + 2) % 3;
   int e = side == 0 ? 0 : L.n(d) - 1;
   long in = (side == 0 ? 1 : -1) * L.stride(d);
+  const FaceBc& fb = b.bc[std::size_t(face_id(d, side))];
   tbb::parallel_for(0, L.n(c), [&](int jc) {
     for (int ja = 0; ja < L.n(a); ++ja) {
       int idx[3];
       idx[d] = e; idx[a] = ja; idx[c] = jc;
+      if (fb.part != nullptr && fb.row(idx) != ctx.row) continue;
       f(L.at(idx[0], idx[1], idx[2]), in, a, ja, c, jc);
     }
   });
@@ -39,10 +42,10 @@ double dp_tangential(const Block& b, long o, int t, int jt) {
   return lo_ok ? p[o] - p[o - s] : p[o + s] - p[o];
 }
 
-void wall(Block& b, int d, int side, const BcContext&) {
+void wall(Block& b, int d, int side, const BcContext& ctx) {
   // velocity: u = w (rigid grid motion) + slip
   const FaceBc& fb = b.bc[std::size_t(face_id(d, side))];
-  for_face(b, d, side, [&](long o, long, int, int, int, int) {
+  for_face(b, d, side, ctx, [&](long o, long, int, int, int, int) {
     std::array<double, 3> x{b.x[0][o], b.x[1][o], b.x[2][o]};
     auto w = b.motion.velocity(x);
     for (int c = 0; c < 3; ++c) b.q[1 + c][o] = w[c] + fb.slip[c];
@@ -58,7 +61,7 @@ void wall_pressure(Block& b, int d, int side, const BcContext& ctx) {
   const auto& L = b.L;
   const int a = (d + 1) % 3, c = (d + 2) % 3, na = L.n(a);
   scratch.assign(std::size_t(na) * std::size_t(L.n(c)), 0.0);
-  for_face(b, d, side, [&](long o, long in, int, int ja, int, int jc) {
+  for_face(b, d, side, ctx, [&](long o, long in, int, int ja, int, int jc) {
     double sd[3] = {b.S[4 * d][o], b.S[4 * d + 1][o], b.S[4 * d + 2][o]};
     auto dot = [&](int t) { return sd[0] * b.S[4 * t][o] + sd[1] * b.S[4 * t + 1][o] + sd[2] * b.S[4 * t + 2][o]; };
     double rhs = 0.0;
@@ -74,7 +77,7 @@ void wall_pressure(Block& b, int d, int side, const BcContext& ctx) {
     double sgn = in > 0 ? 1.0 : -1.0;               // ∂/∂ξ^d = sgn · ∂/∂(inward index)
     scratch[slot] = (4 * p[o + in] - p[o + 2 * in] - 2 * sgn * pd) / 3.0;
   });
-  for_face(b, d, side, [&](long o, long, int, int ja, int, int jc) {
+  for_face(b, d, side, ctx, [&](long o, long, int, int ja, int, int jc) {
     b.q[0][o] = scratch[std::size_t(ja) + std::size_t(na) * std::size_t(jc)];
   });
 }
@@ -88,7 +91,7 @@ void farfield(Block& b, int d, int side, const BcContext& ctx) {
   // the sign of U. For w = 0 this is the static eigen-structure of §9.4 exactly.
   const FlowParams& prm = ctx.prm;
   const FarState& far = ctx.far;
-  for_face(b, d, side, [&](long o, long in, int, int, int, int) {
+  for_face(b, d, side, ctx, [&](long o, long in, int, int, int, int) {
     double nx = b.S[4 * d][o], ny = b.S[4 * d + 1][o], nz = b.S[4 * d + 2][o];
     if (nx == 0 && ny == 0 && nz == 0) return;   // on an axis: the axis BC sets the node
     double s = (in > 0 ? -1.0 : 1.0) / std::sqrt(nx * nx + ny * ny + nz * nz);   // outward unit normal
@@ -115,8 +118,8 @@ void farfield(Block& b, int d, int side, const BcContext& ctx) {
   });
 }
 
-void symmetry(Block& b, int d, int side, const BcContext&) {
-  for_face(b, d, side, [&](long o, long, int, int, int, int) {
+void symmetry(Block& b, int d, int side, const BcContext& ctx) {
+  for_face(b, d, side, ctx, [&](long o, long, int, int, int, int) {
     double nx = b.S[4 * d][o], ny = b.S[4 * d + 1][o], nz = b.S[4 * d + 2][o];
     if (nx == 0 && ny == 0 && nz == 0) return;   // on an axis: the axis BC sets the node
     double s = 1.0 / std::sqrt(nx * nx + ny * ny + nz * nz);
@@ -163,7 +166,7 @@ void axis(Block& b, int d, int side, const BcContext&) {
 // changes do not flip between two states, which stalls the pseudo-time convergence.
 void outflow(Block& b, int d, int side, const BcContext& ctx) {
   const double pinf = ctx.far.p;
-  for_face(b, d, side, [&](long o, long in, int, int, int, int) {
+  for_face(b, d, side, ctx, [&](long o, long in, int, int, int, int) {
     double n[3] = {b.S[4 * d][o], b.S[4 * d + 1][o], b.S[4 * d + 2][o]};
     if (n[0] == 0 && n[1] == 0 && n[2] == 0) return;   // on an axis: the axis BC sets the node
     const double s = (in > 0 ? -1.0 : 1.0) / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
@@ -177,6 +180,48 @@ void outflow(Block& b, int d, int side, const BcContext& ctx) {
     }
     b.q[0][o] = U >= 0 ? pinf : pinf - 0.5 * U * U;
   });
+}
+
+// Slit (docs/numerics.md, "Slit"): the face is glued to itself across the fold direction p,
+// node t and its mirror (n_p − t) mod n_p are one point. Both copies are solved with the same
+// stencil (the ghosts are the mirror's interior nodes); after each update they take their mean, so
+// they hold one value. The slit's ends (their own mirror, 1/J = 0: Block::fixed) lie between the
+// sheet's first node along p and the first node off the face, on one line (the j-line leaves
+// the end along the sheet): linear interpolation between the two, exact for a linear field.
+// On a wall part of the face (a zero-thickness root or tip station) only p is interpolated.
+void slit_values(Block& b, int d, int side, const BcContext& ctx) {
+  const int f = face_id(d, side), p = b.fold[std::size_t(f)];
+  const auto& L = b.L;
+  const int np = L.n(p);
+  const long sp = L.stride(p);
+  auto mirror = [&](int t) { return (np - t) % np; };
+  auto dist = [&](long o1, long o2) {
+    double s = 0;
+    for (int c = 0; c < 3; ++c) s += (b.x[c][o1] - b.x[c][o2]) * (b.x[c][o1] - b.x[c][o2]);
+    return std::sqrt(s);
+  };
+  for_face(b, d, side, ctx, [&](long o, long, int a, int ja, int, int jc) {
+    const int t = a == p ? ja : jc;
+    if (mirror(t) <= t) return;   // the pair is handled once, from its lower index; ends below
+    const long om = o + long(mirror(t) - t) * sp;
+    for (int c = 0; c < 4; ++c) b.q[c][o] = b.q[c][om] = 0.5 * (b.q[c][o] + b.q[c][om]);
+  });
+  // ends, of the slit part and of a wall part alike (they read only the nodes set above)
+  const FaceBc& fb = b.bc[std::size_t(f)];
+  BcContext all = ctx;
+  all.row = nullptr;
+  for (Bc r : {fb.type, fb.part}) {
+    if (r == nullptr) continue;
+    all.row = r;
+    const int nv = r->ghost == Ghost::fold ? 4 : 1;
+    for_face(b, d, side, all, [&](long o, long in, int a, int ja, int, int jc) {
+      const int t = a == p ? ja : jc;
+      if (mirror(t) != t || b.geo[1][o] != 0.0) return;
+      const long os = o + sp, oi = o + in;
+      const double hs = dist(o, os), hi = dist(o, oi);
+      for (int c = 0; c < nv; ++c) b.q[c][o] = (hi * b.q[c][os] + hs * b.q[c][oi]) / (hs + hi);
+    });
+  }
 }
 
 // The table: one row per kind of face (fields: flow/bc_kind.hpp). Constant-initialised, so
@@ -193,6 +238,9 @@ constexpr BcKind table[] = {
   // its new wall values
   {"axis",      false, 0, Ghost::extrapolate, false, false, true,  nullptr,  nullptr,       axis},
   {"outflow",   false, 0, Ghost::extrapolate, true,  false, false, outflow,  nullptr,       nullptr},
+  // interior flow across a zero-thickness sheet: after the walls, so a wall part's ends read
+  // their neighbours' new pressures
+  {"slit",      true,  2, Ghost::fold,        false, false, false, nullptr,  nullptr,       slit_values},
 };
 
 }  // namespace
@@ -210,10 +258,11 @@ Bc bc_kind(std::string_view name) {
 
 void apply_bcs(Block& b, const FlowParams& prm, const FarState& far) {
   static thread_local std::vector<double> scratch;
-  const BcContext ctx{prm, far, scratch};
   auto pass = [&](BcApply BcKind::*fn) {
     for (int f = 0; f < 6; ++f)
-      if (BcApply a = b.bc[std::size_t(f)].type->*fn) a(b, f / 2, f % 2, ctx);
+      for (Bc r : {b.bc[std::size_t(f)].type, b.bc[std::size_t(f)].part})
+        if (r != nullptr)
+          if (BcApply a = r->*fn) a(b, f / 2, f % 2, BcContext{prm, far, scratch, r});
   };
   pass(&BcKind::values);
   fill_ghosts(b, b.q);   // tangential pressure derivatives in pass 2 may read periodic ghosts

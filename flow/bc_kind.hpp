@@ -12,12 +12,15 @@ namespace flapsim::flow {
 struct Block;
 struct FlowParams;
 struct FarState;
+struct BcKind;
 
 // How the two layers outside a face are filled: fields by fill_ghosts, coordinates by make_block.
 enum class Ghost {
   extrapolate,   // fields: copies of the boundary node; coordinates: linear extrapolation
   mirror,        // mirror images in the face plane (normal velocity reversed)
   periodic,      // copies of the partner nodes across the period (both faces of the direction)
+  fold,          // a slit: the face is glued to itself, layer g outside node t is layer g inside
+                 // its mirror node (n_p − t) mod n_p along the periodic tangential direction p
 };
 
 // What an apply function may use besides the block: the flow parameters, the far-field state
@@ -26,6 +29,7 @@ struct BcContext {
   const FlowParams& prm;
   const FarState& far;
   std::vector<double>& scratch;
+  const BcKind* row;   // the row being applied: on a face split into sub-faces it sets its part only
 };
 // Sets the nodes of face (d, side) of the block (the face's own data: b.bc[face_id(d, side)]).
 using BcApply = void (*)(Block& b, int d, int side, const BcContext& ctx);

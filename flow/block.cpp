@@ -76,6 +76,53 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
       throw InputError(file, "bc", std::string("an axis face whose nodes collapse along a periodic direction (block ") + gp.name + ", face " +
                                        std::to_string(f) + ")");
   }
+  // Sub-faces (block.hpp, FaceBc) and slits (Ghost::fold; docs/numerics.md, "Slit").
+  auto tangential = [](int d, int a) { return a != d && a >= 0 && a < 3; };
+  for (int f = 0; f < 6; ++f) {
+    const FaceBc& fb = bc[std::size_t(f)];
+    const int d = f / 2;
+    const std::string where = " (block " + gp.name + ", face " + std::to_string(f) + ")";
+    if (fb.part != nullptr) {
+      if (!tangential(d, fb.part_dir) || (d != 0 && fb.part_dir == 0))
+        throw InputError(file, "bc", "a sub-face range along a tangential direction other than i" + where);
+      for (Bc r : {fb.type, fb.part})
+        if (r->collapsed || r->ghost == Ghost::periodic)
+          throw InputError(file, "bc", "no axis or periodic row on a face split into sub-faces" + where);
+    }
+    if (fb.type->ghost != Ghost::fold && (fb.part == nullptr || fb.part->ghost != Ghost::fold)) continue;
+    for (int a : {(d + 1) % 3, (d + 2) % 3})
+      if (bc[std::size_t(face_id(a, 0))].type->ghost == Ghost::periodic && b.period[a] == std::array<double, 3>{0, 0, 0}) b.fold[std::size_t(f)] = a;
+    if (b.fold[std::size_t(f)] < 0)
+      throw InputError(file, "bc", "a slit face with a closed periodic tangential direction (an O around the section)" + where);
+  }
+  auto mirror = [&](int f, int t) { const int np = n[b.fold[std::size_t(f)]]; return ((np - t) % np + np) % np; };
+  // The row of face f on the line with index idx (tangential components, ghosts clamped).
+  auto row_at = [&](int f, const int idx[3]) {
+    const FaceBc& fb = bc[std::size_t(f)];
+    if (fb.part == nullptr) return fb.type;
+    return fb.row(std::clamp(idx[fb.part_dir], 0, n[fb.part_dir] - 1));
+  };
+  for (int f = 0; f < 6; ++f) {   // a slit's paired nodes must be one point
+    if (b.fold[std::size_t(f)] < 0) continue;
+    const int d = f / 2, a = (d + 1) % 3, c = (d + 2) % 3, p = b.fold[std::size_t(f)];
+    for (int jc = 0; jc < n[c]; ++jc)
+      for (int ja = 0; ja < n[a]; ++ja) {
+        int idx[3];
+        idx[d] = f % 2 == 0 ? 0 : n[d] - 1; idx[a] = ja; idx[c] = jc;
+        if (row_at(f, idx)->ghost != Ghost::fold) continue;
+        int mi[3] = {idx[0], idx[1], idx[2]};
+        mi[p] = mirror(f, idx[p]);
+        auto p0 = gp.at(idx[0], idx[1], idx[2]), p1 = gp.at(mi[0], mi[1], mi[2]);
+        double s2 = 0;
+        for (int e = 0; e < 3; ++e) s2 += (p1[e] - p0[e]) * (p1[e] - p0[e]);
+        if (!(std::sqrt(s2) <= 1e-10 * ext)) {
+          std::ostringstream o;
+          o << "a slit whose paired nodes coincide (block " << gp.name << ", face " << f << ", node (" << idx[0] << ", " << idx[1]
+            << ", " << idx[2] << ") is " << std::sqrt(s2) << " from its mirror)";
+          throw InputError(file, "grid", o.str());
+        }
+      }
+  }
   auto on_axis = [&](int i, int j, int k) {
     const int idx[3] = {i, j, k};
     for (int f = 0; f < 6; ++f)
@@ -98,8 +145,18 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
     for_lines(d, n, G, [&](int a, int ja, int bb, int jb) {
       auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return std::size_t(box.at(idx[0], idx[1], idx[2])); };
       for (int side = 0; side < 2; ++side) {
-        const Ghost t = bc[face_id(d, side)].type->ghost;
+        const int f = face_id(d, side);
+        int lidx[3];
+        lidx[d] = 0; lidx[a] = ja; lidx[bb] = jb;
+        const Ghost t = row_at(f, lidx)->ghost;
         int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
+        // slit: layer g outside is layer g inside the mirror line
+        auto mirror_at = [&](int m) {
+          int idx[3];
+          idx[d] = m; idx[a] = ja; idx[bb] = jb;
+          idx[b.fold[std::size_t(f)]] = mirror(f, idx[b.fold[std::size_t(f)]]);
+          return std::size_t(box.at(idx[0], idx[1], idx[2]));
+        };
         std::array<double, 3> nrm{0, 0, 0};
         if (t == Ghost::mirror) {   // plane normal from the first grid line off the plane
           double s = 0;
@@ -111,6 +168,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
           for (int c = 0; c < 3; ++c) {
             double v;
             if (t == Ghost::periodic) v = X[c][at(side == 0 ? m + n[d] : m - n[d])] + (side == 0 ? -1 : 1) * b.period[d][c];
+            else if (t == Ghost::fold) v = X[c][mirror_at(edge - dirn * g)];
             else if (t == Ghost::mirror) {
               double dd = 0;
               for (int e = 0; e < 3; ++e) dd += (X[e][at(edge - dirn * g)] - X[e][at(edge)]) * nrm[e];
@@ -124,10 +182,29 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
   }
   auto M = kernels::metrics_conservative(box, X);
   kernels::Box mb{{n[0], n[1], n[2]}, 2};
+  // A slit's ends (the nodes that are their own mirror: a zero-thickness section's leading and
+  // trailing edges) are branch points of the map: r along the fold direction vanishes there, so
+  // 1/J = 0 (to round-off) by topology. Their S^l stay as computed, so the metric identity holds
+  // at their neighbours; the slit row sets their values (docs/numerics.md, "Slit").
+  std::vector<long> degenerate;   // offsets in the flow layout, filled below
+  auto slit_end = [&](int i, int j, int k) {
+    const int idx[3] = {i, j, k};
+    for (int f = 0; f < 6; ++f)
+      if (b.fold[std::size_t(f)] >= 0 && idx[f / 2] == (f % 2 == 0 ? 0 : n[f / 2] - 1) &&
+          mirror(f, idx[b.fold[std::size_t(f)]]) == idx[b.fold[std::size_t(f)]])
+        return true;
+    return false;
+  };
+  const double vol_zero = 1e-12 * ext * ext * ext;
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
-        double v = M.vol[std::size_t(mb.at(i, j, k))];
+        double& v = M.vol[std::size_t(mb.at(i, j, k))];
+        if (!(v > 0) && std::fabs(v) <= vol_zero && slit_end(i, j, k)) {
+          v = 0.0;
+          degenerate.push_back(b.L.at(i, j, k));
+          continue;
+        }
         if (!(v > 0) && on_axis(i, j, k) < 0) {
           std::ostringstream o;
           o << "a positive Jacobian in every cell (block " << gp.name << ", node (" << i << ", " << j << ", " << k
@@ -167,6 +244,29 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
       }
     });
   }
+  // Slit faces: the ghost layers are the mirror lines' nodes with ξ^d and ξ^p reversed, so
+  // S^d and S^p change sign there, S of the third direction and 1/J do not.
+  for (int f = 0; f < 6; ++f) {
+    if (b.fold[std::size_t(f)] < 0) continue;
+    const int d = f / 2, p = b.fold[std::size_t(f)], side = f % 2;
+    const int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
+    for_lines(d, n, 2, [&](int a, int ja, int bb, int jb) {
+      int idx[3];
+      idx[d] = 0; idx[a] = ja; idx[bb] = jb;
+      if (row_at(f, idx)->ghost != Ghost::fold) return;
+      for (int g = 1; g <= 2; ++g) {
+        idx[d] = edge + dirn * g;
+        const long og = L.at(idx[0], idx[1], idx[2]);
+        int mi[3] = {idx[0], idx[1], idx[2]};
+        mi[d] = edge - dirn * g;
+        mi[p] = mirror(f, idx[p]);
+        const long os = L.at(mi[0], mi[1], mi[2]);
+        for (int l = 0; l < 3; ++l)
+          for (int c = 0; c < 3; ++c) b.Sb[3 * l + c][og] = (l == 3 - d - p ? 1.0 : -1.0) * b.Sb[3 * l + c][os];
+        for (int c = 0; c < 2; ++c) b.geo[c][og] = b.geo[c][os];
+      }
+    });
+  }
   // Axis nodes (ghosts along the face included): the limits of the degenerate metrics. The area
   // vectors of the face direction and of the other tangential one vanish (they contain the
   // ring tangent r_ring = 0), so do 1/J and J·S·S (both go like the distance to the axis).
@@ -190,15 +290,35 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
       for (int c = 0; c < 3; ++c) dot += b.Sb[3 * l + c][o] * b.Sb[3 * m + c][o];
       b.geo[2 + p][o] = b.geo[0][o] * dot;
     }
+  auto solved = [&](int f) { return bc[std::size_t(f)].type->solved || (bc[std::size_t(f)].part != nullptr && bc[std::size_t(f)].part->solved); };
   for (int d = 0; d < 3; ++d) {
-    b.lo[d] = bc[face_id(d, 0)].type->solved ? 0 : 1;
-    b.hi[d] = n[d] - (bc[face_id(d, 1)].type->solved ? 0 : 1);
+    b.lo[d] = solved(face_id(d, 0)) ? 0 : 1;
+    b.hi[d] = n[d] - (solved(face_id(d, 1)) ? 0 : 1);
   }
+  // Nodes of a solved face that its other row, or a slit's degenerate end, sets.
+  auto fix = [&](long o) {
+    if (b.fixed.empty()) b.fixed.assign(std::size_t(L.size), 0);
+    b.fixed[std::size_t(o)] = 1;
+  };
+  for (int f = 0; f < 6; ++f) {
+    const FaceBc& fb = bc[std::size_t(f)];
+    if (fb.part == nullptr || !solved(f)) continue;
+    const int d = f / 2, a = (d + 1) % 3, c = (d + 2) % 3;
+    for (int jc = 0; jc < n[c]; ++jc)
+      for (int ja = 0; ja < n[a]; ++ja) {
+        int idx[3];
+        idx[d] = f % 2 == 0 ? 0 : n[d] - 1; idx[a] = ja; idx[c] = jc;
+        if (!fb.row(idx)->solved) fix(L.at(idx[0], idx[1], idx[2]));
+      }
+  }
+  for (long o : degenerate) fix(o);
   bool closed = false, open = false;
-  for (auto& f : bc) {
-    closed = closed || f.type->solid;
-    open = open || f.type->holds_pressure;
-  }
+  for (auto& f : bc)
+    for (Bc r : {f.type, f.part})
+      if (r != nullptr) {
+        closed = closed || r->solid;
+        open = open || r->holds_pressure;
+      }
   if (closed && !open)
     b.pin = b.L.at((b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2);
   for (auto* f : {&b.q, &b.qn, &b.qnm1, &b.res, &b.dq}) *f = kernels::FieldSet(L, 4);
@@ -238,9 +358,20 @@ void fill_ghosts(Block& b, kernels::FieldSet& f) {
     for_lines(d, n, 2, [&](int a, int ja, int bb, int jb) {
       auto at = [&](int m) { int idx[3]; idx[d] = m; idx[a] = ja; idx[bb] = jb; return L.at(idx[0], idx[1], idx[2]); };
       for (int side = 0; side < 2; ++side) {
-        const Ghost t = b.bc[face_id(d, side)].type->ghost;
+        const int fi = face_id(d, side);
+        const FaceBc& fb = b.bc[std::size_t(fi)];
+        int lidx[3];
+        lidx[d] = 0; lidx[a] = ja; lidx[bb] = jb;
+        const Ghost t = fb.part == nullptr ? fb.type->ghost : fb.row(std::clamp(lidx[fb.part_dir], 0, n[fb.part_dir] - 1))->ghost;
         int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
         long oe = at(edge);
+        auto mirror_at = [&](int m) {   // slit: the mirror line's node
+          const int p = b.fold[std::size_t(fi)], np = n[p];
+          int idx[3];
+          idx[d] = m; idx[a] = ja; idx[bb] = jb;
+          idx[p] = ((np - idx[p]) % np + np) % np;
+          return L.at(idx[0], idx[1], idx[2]);
+        };
         double nx = 0, ny = 0, nz = 0;
         if (t == Ghost::mirror) {
           nx = b.S[4 * d][oe]; ny = b.S[4 * d + 1][oe]; nz = b.S[4 * d + 2][oe];
@@ -250,7 +381,7 @@ void fill_ghosts(Block& b, kernels::FieldSet& f) {
         for (int g = 1; g <= 2; ++g) {
           long og = at(edge + dirn * g);
           long src = t == Ghost::periodic ? at(side == 0 ? n[d] - g : g - 1)
-                   : t == Ghost::mirror ? at(edge - dirn * g) : oe;
+                   : t == Ghost::mirror ? at(edge - dirn * g) : t == Ghost::fold ? mirror_at(edge - dirn * g) : oe;
           for (int c = 0; c < 4; ++c) f[c][og] = f[c][src];
           if (t == Ghost::mirror) {
             double un = f[1][og] * nx + f[2][og] * ny + f[3][og] * nz;

@@ -16,9 +16,20 @@
 namespace flapsim::flow {
 
 // A face's boundary condition: its row of the BC table (flow/bc_kind.hpp) and the face's data.
+// A face may carry a second row on a sub-face: the nodes whose index along the tangential
+// direction `part_dir` lies in [part_lo, part_hi] follow `part`, the others `type` (a wing grid's
+// j = 0 face: a slit, with the planform part k_root..k_tip a wall; docs/numerics.md, "Slit").
+// part_dir must not be the direction the residual's rows run along (i) unless the face is an
+// i face: every row of a face then has one row of the table (make_block checks).
 struct FaceBc {
   Bc type = bc_kind("dirichlet");
   std::array<double, 3> slip{0, 0, 0};   // wall: tangential velocity added to the grid motion (lid)
+  Bc part = nullptr;
+  int part_dir = -1, part_lo = 0, part_hi = -1;
+  // The row at tangential index t along part_dir.
+  Bc row(int t) const { return part != nullptr && t >= part_lo && t <= part_hi ? part : type; }
+  // The row at a node index (only the tangential components are read).
+  Bc row(const int idx[3]) const { return part != nullptr ? row(idx[part_dir]) : type; }
 };
 
 // Index of a face: 2·direction + side (0 low, 1 high).
@@ -31,6 +42,9 @@ struct Block {
   std::array<std::array<double, 3>, 3> period{};   // period vector of each periodic direction
   int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};        // solved nodes [lo, hi) per direction
   std::array<int, 6> ring{-1, -1, -1, -1, -1, -1};  // axis face: the direction its nodes collapse along
+  // Slit face (Ghost::fold): the periodic tangential direction p along which its nodes pair,
+  // index t with its mirror (n_p − t) mod n_p (docs/numerics.md, "Slit").
+  std::array<int, 6> fold{-1, -1, -1, -1, -1, -1};
 
   kernels::FieldSet xb;    // block-frame coordinates x̂ (3)
   kernels::FieldSet x;     // earth-frame coordinates (3)
@@ -52,6 +66,13 @@ struct Block {
   // field nodes are solved: residual norms skip the others and LU-SGS keeps their dq = 0.
   // Empty: every node is a field node (single-block runs).
   std::vector<signed char> iblank;
+  // Nodes inside the solved box [lo, hi) that a boundary row sets (a sub-face whose row is not
+  // solved, a slit's degenerate edge nodes): 1 there. Empty: none.
+  std::vector<signed char> fixed;
+  // Solved: a field node (overset) that no boundary row sets.
+  bool solved_node(long o) const {
+    return (iblank.empty() || iblank[std::size_t(o)] == 1) && (fixed.empty() || fixed[std::size_t(o)] == 0);
+  }
 
   kernels::Q4 qv(const kernels::FieldSet& f, long o = 0) const { return {f[0] + o, f[1] + o, f[2] + o, f[3] + o}; }
   kernels::Q4w qw(kernels::FieldSet& f, long o = 0) { return {f[0] + o, f[1] + o, f[2] + o, f[3] + o}; }

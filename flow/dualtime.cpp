@@ -11,13 +11,13 @@ namespace {
 
 const char* const var_names[4] = {"p", "u", "v", "w"};
 
-bool field_node(const Block& b, long o) { return b.iblank.empty() || b.iblank[std::size_t(o)] == 1; }
+bool field_node(const Block& b, long o) { return b.solved_node(o); }
 
 // Solved field nodes of the system: the count the RMS residual is taken over.
 double field_points(std::span<const Block> blocks) {
   double n = 0;
   for (const Block& b : blocks) {
-    if (b.iblank.empty()) {
+    if (b.iblank.empty() && b.fixed.empty()) {
       n += double(b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
       continue;
     }

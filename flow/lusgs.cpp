@@ -4,6 +4,7 @@
 // result depends on the chunk count (a case parameter) and never on the thread count. With the
 // block split, solver.sweeps > 1 adds symmetric block Gauss–Seidel sweeps (docs/numerics.md).
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -59,6 +60,22 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
   // the (zero) ghost Δq.
   const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
 
+  // A slit's ends (1/J = 0, S = 0: Block::fixed, docs/numerics.md "Slit") sit in the lines, but
+  // the |A| of a zero metric is 0/0. Their Δq is zeroed after each line, so only the left-hand
+  // side sees them: it takes the metrics of the next node along i for the sweeps.
+  std::vector<std::array<double, 12>> ends_saved;
+  std::vector<long> ends;
+  if (!b.fixed.empty())
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i + 1 < L.ni; ++i) {
+          const long o = L.at(i, j, k);
+          if (b.fixed[std::size_t(o)] == 0 || b.geo[1][o] != 0.0) continue;
+          ends.push_back(o);
+          std::array<double, 12> sv;
+          for (int c = 0; c < 12; ++c) { sv[std::size_t(c)] = b.S[c][o]; b.S[c][o] = b.S[c][o + 1]; }
+          ends_saved.push_back(sv);
+        }
   tbb::parallel_for(0, nch, [&](int c) {
     int c0 = slo + int(long(shi - slo) * c / nch), c1 = slo + int(long(shi - slo) * (c + 1) / nch);
     int klo = split == 2 ? c0 : b.lo[2], khi = split == 2 ? c1 : b.hi[2];
@@ -78,9 +95,9 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
     // and q += dq see no correction there (within a line the i-coupling sees their transient
     // dq*, which changes only the LHS, i.e. convergence, never the converged answer).
     auto unmask = [&](long o) {
-      if (b.iblank.empty()) return;
+      if (b.iblank.empty() && b.fixed.empty()) return;
       for (std::size_t i = 0; i < n; ++i)
-        if (b.iblank[std::size_t(o) + i] != 1)
+        if (!b.solved_node(o + long(i)))
           for (int v = 0; v < 4; ++v) b.dq[v][o + long(i)] = 0.0;
     };
     // acc += w Â^sign Δq of the neighbour line at o_nb in direction d (the scalar split has w = 1)
@@ -156,6 +173,8 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
         }
     }
   });
+  for (std::size_t e = 0; e < ends.size(); ++e)
+    for (int c = 0; c < 12; ++c) b.S[c][ends[e]] = ends_saved[e][std::size_t(c)];
   // Closed domain: the pressure level stays where it was (a uniform shift is invisible to the
   // momentum and continuity residuals).
   if (b.pin >= 0) {

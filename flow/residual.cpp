@@ -34,10 +34,11 @@ struct FaceRows {
 
 // Faces f (between nodes f and f+1) that use only real data; others copy the nearest
 // real face (second order next to physical boundaries, docs/numerics.md §4.3 option (a)).
-void face_range(const Block& b, int d, int& flo, int& fhi) {
+// `idx`: the row's tangential indices (a face split into sub-faces has one row per line).
+void face_range(const Block& b, int d, const int idx[3], int& flo, int& fhi) {
   const int n = b.L.n(d);
-  flo = -b.bc[face_id(d, 0)].type->reach;
-  fhi = n - 2 + b.bc[face_id(d, 1)].type->reach;
+  flo = -b.bc[face_id(d, 0)].row(idx)->reach;
+  fhi = n - 2 + b.bc[face_id(d, 1)].row(idx)->reach;
 }
 
 FdsParams fds_params(const FlowParams& p) { return {p.beta, p.kappa, p.entropy}; }
@@ -47,11 +48,12 @@ FdsParams fds_params(const FlowParams& p) { return {p.beta, p.kappa, p.entropy};
 template <class Arch>
 static void pass_i(Block& b, const FlowParams& prm, tbb::enumerable_thread_specific<FaceRows>& tls) {
   const Layout& L = b.L;
-  int flo, fhi;
-  face_range(b, 0, flo, fhi);
   const FdsParams fp = fds_params(prm);
   tbb::parallel_for(0, L.nj * L.nk, [&](int line) {
     int j = line % L.nj, k = line / L.nj;
+    const int idx[3] = {0, j, k};
+    int flo, fhi;
+    face_range(b, 0, idx, flo, fhi);
     FaceRows& fr = tls.local();
     fr.ensure(L.ld + 8, 1);
     FaceDiff F = fr.slot(0);                      // slot index of face f is f + 2
@@ -76,10 +78,11 @@ static void pass_jk(Block& b, int d, const FlowParams& prm, tbb::enumerable_thre
   const Layout& L = b.L;
   const int n = L.n(d), other = d == 1 ? L.nk : L.nj;
   const long s = L.stride(d);
-  int flo, fhi;
-  face_range(b, d, flo, fhi);
   const FdsParams fp = fds_params(prm);
   tbb::parallel_for(0, other, [&](int t) {
+    const int idx[3] = {0, d == 1 ? 0 : t, d == 1 ? t : 0};
+    int flo, fhi;
+    face_range(b, d, idx, flo, fhi);
     FaceRows& fr = tls.local();
     fr.ensure(L.ld, 4);
     auto row = [&](int m) { return d == 1 ? L.at(0, m, t) : L.at(0, t, m); };
@@ -139,11 +142,19 @@ ResNorms residual(Block& b, const FlowParams& prm, const TimeTerm& tt) {
         if (direction_active(b, d)) spectral_node(Arch{}, b.qv(b.q, o), b.metric(d, o), b.geo[0] + o, prm.beta, inv_re, b.r[d] + o, n);
         else std::fill(b.r[d] + o, b.r[d] + o + L.ni, 0.0);
       }
+      // A slit's ends (1/J = 0 and S = 0: docs/numerics.md, "Slit") are set by their row, but
+      // sit in the LU-SGS lines; their neighbour's radii keep the line's diagonal regular (their
+      // Δq is zeroed after the line, so the value does not reach the solution).
+      if (!b.fixed.empty())
+        for (int i = 0; i + 1 < L.ni; ++i)
+          if (b.fixed[std::size_t(o + i)] != 0 && b.geo[1][o + i] == 0.0)
+            for (int d = 0; d < 3; ++d) b.r[d][o + i] = b.r[d][o + i + 1];
       if (j >= b.lo[1] && j < b.hi[1] && k >= b.lo[2] && k < b.hi[2]) {
         long os = o + b.lo[0];
-        if (!b.iblank.empty())   // overset: holes and receivers are not solved (graph/iblank.hpp)
+        // overset holes and receivers (graph/iblank.hpp), nodes a boundary row sets (Block::fixed)
+        if (!b.iblank.empty() || !b.fixed.empty())
           for (int i = b.lo[0]; i < b.hi[0]; ++i)
-            if (b.iblank[std::size_t(o + i)] != 1)
+            if (!b.solved_node(o + i))
               for (int c = 0; c < 4; ++c) b.res[c][o + i] = 0.0;
         if (b.pin >= 0)
           for (int i = b.lo[0]; i < b.hi[0]; ++i) {

@@ -19,6 +19,14 @@ Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, do
   return make_block(meshgen::cylinder_ogrid(ni, nj, nk, r0, r1, z0, z1, ratio), ogrid_faces(wall, bc_kind("symmetry")), file);
 }
 
+Block plate_block(int ni, int nj, int nk, double a, double mu1, double z0, double z1, Bc outer, const std::string& file) {
+  std::array<FaceBc, 6> bc;
+  bc[0].type = bc[1].type = bc_kind("periodic");
+  bc[2].type = bc_kind("slit");
+  bc[3].type = bc[4].type = bc[5].type = outer;
+  return make_block(meshgen::plate_ogrid(ni, nj, nk, a, mu1, z0, z1), bc, file);
+}
+
 Block sphere_block(const meshgen::SphereSpec& s, bool wall, const std::string& file) {
   return make_block(meshgen::sphere(s), ogrid_faces(wall, bc_kind("axis")), file);
 }

@@ -15,6 +15,10 @@ namespace flapsim::flow {
 Block cylinder_block(int ni, int nj, int nk, double r0, double r1, double z0, double z1, bool wall = true, double ratio = 1.1,
                      const std::string& file = "test");
 
+// meshgen::plate_ogrid: periodic azimuth, a slit at j = 0 (all of it interior flow), `outer`
+// at j = nj − 1 and at the ends k = 0, nk − 1.
+Block plate_block(int ni, int nj, int nk, double a, double mu1, double z0, double z1, Bc outer, const std::string& file = "test");
+
 // meshgen::sphere: periodic azimuth, wall (or Dirichlet) at j = 0, axis faces at the poles
 // k = 0, nk − 1.
 Block sphere_block(const meshgen::SphereSpec& s, bool wall = true, const std::string& file = "test");

@@ -110,4 +110,20 @@ kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, double r1,
   return g;
 }
 
+kernels::GridPoints plate_ogrid(int ni, int nj, int nk, double a, double mu1, double z0, double z1) {
+  kernels::GridPoints g("plate", ni, nj, nk);
+  const int nn = ni - 1;
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j) {
+      const double mu = mu1 * j / double(nj - 1);
+      for (int i = 0; i < ni; ++i) {
+        // the −y half is the mirror of the +y half, so the j = 0 pairs coincide bit for bit
+        const int t = i % nn <= nn / 2 ? i % nn : nn - i % nn;
+        const double th = 2 * std::numbers::pi * double(t) / double(nn), sg = i % nn <= nn / 2 ? -1.0 : 1.0;   // clockwise
+        g.set(i, j, k, {a * std::cosh(mu) * std::cos(th), sg * a * std::sinh(mu) * std::sin(th), z0 + (z1 - z0) * k / double(nk - 1)});
+      }
+    }
+  return g;
+}
+
 }  // namespace flapsim::meshgen

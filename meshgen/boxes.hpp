@@ -63,4 +63,11 @@ kernels::GridPoints axes_grid(const std::array<std::vector<double>, 3>& ax, std:
 // 3-D at little cost.
 kernels::GridPoints cylinder_ogrid(int ni, int nj, int nk, double r0, double r1, double z0, double z1, double ratio = 1.1);
 
+// O-grid around a flat plate of zero thickness (the slit test grid, docs/numerics.md "Slit"),
+// extruded along z: elliptic coordinates x = a cosh μ cos θ, y = a sinh μ sin θ, μ from 0 (the
+// plate −a ≤ x ≤ a, y = 0) to mu1 in nj points, θ clockwise in ni points (the last repeats the
+// first), z from z0 to z1 in nk points. On j = 0 the nodes i and ni − 1 − i coincide exactly; the
+// plate's edges i = 0 and (ni − 1)/2 (ni odd) are the map's branch points.
+kernels::GridPoints plate_ogrid(int ni, int nj, int nk, double a, double mu1, double z0, double z1);
+
 }  // namespace flapsim::meshgen
