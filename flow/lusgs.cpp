@@ -39,10 +39,174 @@ struct Line {
     for (int e = 0; e < 16; ++e) out[e] = dinv.data() + (16 * line + e) * ld;
   }
 };
+
+Line& thread_line() {
+  static tbb::enumerable_thread_specific<Line> tls;
+  return tls.local();
+}
+
+// One chunk as its task sees it: the block, the j-k range and the thread's line buffers.
+struct Chunk {
+  Block& b;
+  const FlowParams& prm;
+  Line& line;
+  int klo, khi, jlo, jhi;
+  std::size_t n;   // nodes of a line (solved i range)
+  long lines() const { return long(khi - klo) * (jhi - jlo); }
+  long line_index(int j, int k) const { return long(k - klo) * (jhi - jlo) + (j - jlo); }
+};
+
+// The two splits of the neighbour Jacobians (docs/numerics.md "The implicit operator") as
+// policies of one sweep (sweep_chunks): each gives what a neighbour line adds to the
+// accumulated right-hand side (neighbour) and, from its diagonal (1/D or D⁻¹), the coefficients
+// of a line's i-recurrence (coeffs), which the sweep then solves (lusgs_line_solve).
+// ScalarSplit: Ã± = ½(A ± r I) and the scalar D = (1 + 1/CFL) Σ_d r_d [+ b0 (1/J)/Δt] (kernels/lusgs_K.hpp).
+class ScalarSplit {
+ public:
+  static constexpr bool gauss_seidel = false;   // the scalar-split kernels have no GS form
+  ScalarSplit(const Block& b, const FlowParams& prm, const TimeTerm& tt)
+      : diag0_{{b.r[0], b.r[1], b.r[2]}, b.geo[1], 1.0 + 1.0 / prm.cfl, tt.b0} {}
+  static long dinv_lines(const Chunk&) { return 0; }
+  // acc += Ã^sign Δq of the neighbour line at o_nb in direction d (w is always 1 here: only
+  // the Gauss–Seidel sweeps weigh by −1)
+  void neighbour(Chunk& c, double sign, double /*w*/, int d, long o_nb) const {
+    Block& b = c.b;
+    lusgs_neighbour(arch{}, sign, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), c.prm.beta, c.line.acc, c.n);
+  }
+  // The recurrence of the line at o from acc (direction s: +1 forward, −1 backward).
+  void coeffs(Chunk& c, int s, bool /*from_dq*/, bool /*first*/, int /*j*/, int /*k*/, long o) const {
+    Block& b = c.b;
+    const Q4w& acc = c.line.acc;
+    LusgsDiag d = diag0_;
+    for (auto& r : d.r) r += o;
+    d.vol += o;
+    lusgs_line_coeffs(arch{}, s, b.qv(b.q, o), b.metric(0, o), d, Q4{acc.p, acc.u, acc.v, acc.w}, b.qv(b.dq, o), c.prm.beta, c.line.c, c.n);
+  }
+
+ private:
+  const LusgsDiag diag0_;
+};
+
+// BlockSplit: Â± = ½(A ± |A|) ± ν I and a 4×4 D; D⁻¹ of every line of the chunk is kept for the
+// Gauss–Seidel sweeps (solver.sweeps > 1). Its two kernel calls stay out of line, with sign,
+// weight and direction as run-time values (noipa): specialised on the constant ±1 of a call
+// site, GCC contracts a different set of a·b + c into FMAs (-ffp-contract=fast, its default)
+// and the last bits of Δq change.
+class BlockSplit {
+ public:
+  static constexpr bool gauss_seidel = true;
+  BlockSplit(const Block& b, const FlowParams& prm, const TimeTerm& tt)
+      : act_{double(direction_active(b, 0)), double(direction_active(b, 1)), double(direction_active(b, 2))},
+        inv_cfl_(1.0 / prm.cfl), b0_(tt.b0) {}
+  static long dinv_lines(const Chunk& c) { return c.lines(); }
+  // acc += w Â^sign Δq of the neighbour line at o_nb in direction d
+  [[gnu::noipa]] void neighbour(Chunk& c, double sign, double w, int d, long o_nb) const {
+    Block& b = c.b;
+    lusgs_block_neighbour(arch{}, sign, w, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), c.prm.beta,
+                          c.prm.entropy, c.line.acc, c.n);
+  }
+  // The recurrence of line (j, k) at o from acc (from_dq: the backward LU-SGS sweep's D Δq*
+  // term). D⁻¹ is computed in the first forward sweep (first), then reused.
+  [[gnu::noipa]] void coeffs(Chunk& c, int s, bool from_dq, bool first, int j, int k, long o) const {
+    Block& b = c.b;
+    const Q4w& acc = c.line.acc;
+    const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
+                       {act_[0], act_[1], act_[2]}, b.geo[1] + o, inv_cfl_, b0_};
+    double* dinv[16];
+    c.line.dinv_line(c.line_index(j, k), dinv);
+    if (first) lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, c.prm.beta, c.prm.entropy, dinv, c.n);
+    lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, Q4{acc.p, acc.u, acc.v, acc.w}, b.qv(b.dq, o), c.prm.beta,
+                            c.prm.entropy, c.line.c, c.n);
+  }
+
+ private:
+  const double act_[3];
+  const double inv_cfl_, b0_;
+};
+
+// LU-SGS, (D + L) D⁻¹ (D + U) Δq = −R*, line by line over the chunks of direction `split`
+// (j = 1 or k = 2), with the split of the Jacobians given by the policy Split.
+template <class Split>
+void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, int nch) {
+  const Layout& L = b.L;
+  const int slo = b.lo[split], shi = b.hi[split];
+  const std::size_t n = std::size_t(b.hi[0] - b.lo[0]);
+  // An inactive i direction needs no special case: r_0 = 0 there and the recurrence couples to
+  // the (zero) ghost Δq.
+  const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
+  tbb::parallel_for(0, nch, [&](int ci) {
+    int c0 = slo + int(long(shi - slo) * ci / nch), c1 = slo + int(long(shi - slo) * (ci + 1) / nch);
+    const int klo = split == 2 ? c0 : b.lo[2], khi = split == 2 ? c1 : b.hi[2];
+    const int jlo = split == 1 ? c0 : b.lo[1], jhi = split == 1 ? c1 : b.hi[1];
+    Chunk c{b, prm, thread_line(), klo, khi, jlo, jhi, n};
+    c.line.ensure(L.ld, Split::dinv_lines(c));
+    double* const A[4] = {c.line.acc.p, c.line.acc.u, c.line.acc.v, c.line.acc.w};
+    // Overset: non-field nodes (holes, receivers) get dq = 0 after each line, so later lines
+    // and q += dq see no correction there (within a line the i-coupling sees their transient
+    // dq*, which changes only the LHS, i.e. convergence, never the converged answer).
+    auto unmask = [&](long o) {
+      if (b.iblank.empty() && b.fixed.empty()) return;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!b.solved_node(o + long(i)))
+          for (int v = 0; v < 4; ++v) b.dq[v][o + long(i)] = 0.0;
+    };
+    auto minus_res = [&](long o) {
+      for (int v = 0; v < 4; ++v) {
+        const double* r = b.res[v] + o;
+        double* a = A[v];
+        for (std::size_t i = 0; i < n; ++i) a[i] = -r[i];
+      }
+    };
+    // The lower (+) or upper (−) j and k neighbours inside the chunk, weight w.
+    auto lines_jk = [&](double sign, double w, int j, int k, long o) {
+      if (sign > 0) {
+        if (act[1] && j > jlo) sp.neighbour(c, +1.0, w, 1, o - L.ld);
+        if (act[2] && k > klo) sp.neighbour(c, +1.0, w, 2, o - L.sk);
+      } else {
+        if (act[1] && j < jhi - 1) sp.neighbour(c, -1.0, w, 1, o + L.ld);
+        if (act[2] && k < khi - 1) sp.neighbour(c, -1.0, w, 2, o + L.sk);
+      }
+    };
+    const int sweeps = Split::gauss_seidel ? prm.sweeps : 1;
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      const bool gs = Split::gauss_seidel && sweep > 0;   // later sweeps: symmetric block Gauss–Seidel from the last Δq
+      // forward: (D + L) Δq* = −R*   [GS: − U Δq_old on the right]
+      for (int k = klo; k < khi; ++k)
+        for (int j = jlo; j < jhi; ++j) {
+          long o = L.at(b.lo[0], j, k);
+          minus_res(o);
+          lines_jk(+1.0, 1.0, j, k, o);
+          if (gs) {
+            lines_jk(-1.0, -1.0, j, k, o);
+            if (act[0]) sp.neighbour(c, -1.0, -1.0, 0, o + 1);
+          }
+          sp.coeffs(c, +1, false, sweep == 0, j, k, o);
+          lusgs_line_solve(+1, c.line.c, b.qw(b.dq, o), n);
+          unmask(o);
+        }
+      // backward: (D + U) Δq = D Δq*   [GS: D Δq = −R* + L Δq − U Δq]
+      for (int k = khi - 1; k >= klo; --k)
+        for (int j = jhi - 1; j >= jlo; --j) {
+          long o = L.at(b.lo[0], j, k);
+          if (gs) {
+            minus_res(o);
+            lines_jk(+1.0, 1.0, j, k, o);
+            if (act[0]) sp.neighbour(c, +1.0, 1.0, 0, o - 1);
+            lines_jk(-1.0, -1.0, j, k, o);
+          } else {
+            for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, 0.0);
+            lines_jk(-1.0, 1.0, j, k, o);
+          }
+          sp.coeffs(c, -1, !gs, false, j, k, o);
+          lusgs_line_solve(-1, c.line.c, b.qw(b.dq, o), n);
+          unmask(o);
+        }
+    }
+  });
+}
 }  // namespace
 
 void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
-  static tbb::enumerable_thread_specific<Line> tls;
   const Layout& L = b.L;
   // Chunked direction: of j and k the one with more solved planes (ties: k), so the dropped
   // coupling across the chunk interfaces touches the fewest nodes. Split along the few planes
@@ -51,14 +215,8 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
   // cylinder at Re 40, docs/overset.md "Chunks across an extruded direction").
   const int nj_solved = b.hi[1] - b.lo[1], nk_solved = b.hi[2] - b.lo[2];
   const int split = (nk_solved >= 2 && nk_solved >= nj_solved) ? 2 : 1;
-  const int slo = b.lo[split], shi = b.hi[split];
-  const int nch = std::max(1, std::min(prm.chunks, shi - slo));
-  const LusgsDiag diag0{{b.r[0], b.r[1], b.r[2]}, b.geo[1], 1.0 + 1.0 / prm.cfl, tt.b0};
-  const bool block = prm.implicit == Implicit::block_lusgs;
+  const int nch = std::max(1, std::min(prm.chunks, b.hi[split] - b.lo[split]));
   const std::size_t n = std::size_t(b.hi[0] - b.lo[0]);
-  // An inactive i direction needs no special case: r_0 = 0 there and the recurrence couples to
-  // the (zero) ghost Δq.
-  const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
 
   // A slit's ends (1/J = 0, S = 0: Block::fixed, docs/numerics.md "Slit") sit in the lines, but
   // the |A| of a zero metric is 0/0. Their Δq is zeroed after each line, so only the left-hand
@@ -76,103 +234,11 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
           for (int c = 0; c < 12; ++c) { sv[std::size_t(c)] = b.S[c][o]; b.S[c][o] = b.S[c][o + 1]; }
           ends_saved.push_back(sv);
         }
-  tbb::parallel_for(0, nch, [&](int c) {
-    int c0 = slo + int(long(shi - slo) * c / nch), c1 = slo + int(long(shi - slo) * (c + 1) / nch);
-    int klo = split == 2 ? c0 : b.lo[2], khi = split == 2 ? c1 : b.hi[2];
-    int jlo = split == 1 ? c0 : b.lo[1], jhi = split == 1 ? c1 : b.hi[1];
-    Line& line = tls.local();
-    line.ensure(L.ld, block ? long(khi - klo) * (jhi - jlo) : 0);
-    Q4w acc = line.acc;
-    Q4 accr{acc.p, acc.u, acc.v, acc.w};
-    double* const A[4] = {acc.p, acc.u, acc.v, acc.w};
-    auto line_diag = [&](long o) {
-      LusgsDiag d = diag0;
-      for (auto& r : d.r) r += o;
-      d.vol += o;
-      return d;
-    };
-    // Overset: non-field nodes (holes, receivers) get dq = 0 after each line, so later lines
-    // and q += dq see no correction there (within a line the i-coupling sees their transient
-    // dq*, which changes only the LHS, i.e. convergence, never the converged answer).
-    auto unmask = [&](long o) {
-      if (b.iblank.empty() && b.fixed.empty()) return;
-      for (std::size_t i = 0; i < n; ++i)
-        if (!b.solved_node(o + long(i)))
-          for (int v = 0; v < 4; ++v) b.dq[v][o + long(i)] = 0.0;
-    };
-    // acc += w Â^sign Δq of the neighbour line at o_nb in direction d (the scalar split has w = 1)
-    auto neighbour = [&](double sign, double w, int d, long o_nb) {
-      if (block)
-        lusgs_block_neighbour(arch{}, sign, w, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), prm.beta, prm.entropy, acc, n);
-      else
-        lusgs_neighbour(arch{}, sign, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), prm.beta, acc, n);
-    };
-    // Block split: D⁻¹ of line (j, k) is computed in the first forward sweep, then reused.
-    auto coeffs = [&](int s, bool from_dq, bool first, int j, int k, long o) {
-      if (block) {
-        const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
-                           {double(act[0]), double(act[1]), double(act[2])}, b.geo[1] + o, 1.0 / prm.cfl, tt.b0};
-        double* dinv[16];
-        line.dinv_line(long(k - klo) * (jhi - jlo) + (j - jlo), dinv);
-        if (first) lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, prm.beta, prm.entropy, dinv, n);
-        lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, accr, b.qv(b.dq, o), prm.beta, prm.entropy, line.c, n);
-      } else {
-        lusgs_line_coeffs(arch{}, s, b.qv(b.q, o), b.metric(0, o), line_diag(o), accr, b.qv(b.dq, o), prm.beta, line.c, n);
-      }
-    };
-    auto minus_res = [&](long o) {
-      for (int v = 0; v < 4; ++v) {
-        const double* r = b.res[v] + o;
-        double* a = A[v];
-        for (std::size_t i = 0; i < n; ++i) a[i] = -r[i];
-      }
-    };
-    // The lower (+) or upper (−) j and k neighbours inside the chunk, weight w.
-    auto lines_jk = [&](double sign, double w, int j, int k, long o) {
-      if (sign > 0) {
-        if (act[1] && j > jlo) neighbour(+1.0, w, 1, o - L.ld);
-        if (act[2] && k > klo) neighbour(+1.0, w, 2, o - L.sk);
-      } else {
-        if (act[1] && j < jhi - 1) neighbour(-1.0, w, 1, o + L.ld);
-        if (act[2] && k < khi - 1) neighbour(-1.0, w, 2, o + L.sk);
-      }
-    };
-    const int sweeps = block ? prm.sweeps : 1;   // the scalar-split kernels have no GS form
-    for (int sweep = 0; sweep < sweeps; ++sweep) {
-      const bool gs = sweep > 0;   // later sweeps: symmetric block Gauss–Seidel from the last Δq
-      // forward: (D + L) Δq* = −R*   [GS: − U Δq_old on the right]
-      for (int k = klo; k < khi; ++k)
-        for (int j = jlo; j < jhi; ++j) {
-          long o = L.at(b.lo[0], j, k);
-          minus_res(o);
-          lines_jk(+1.0, 1.0, j, k, o);
-          if (gs) {
-            lines_jk(-1.0, -1.0, j, k, o);
-            if (act[0]) neighbour(-1.0, -1.0, 0, o + 1);
-          }
-          coeffs(+1, false, sweep == 0, j, k, o);
-          lusgs_line_solve(+1, line.c, b.qw(b.dq, o), n);
-          unmask(o);
-        }
-      // backward: (D + U) Δq = D Δq*   [GS: D Δq = −R* + L Δq − U Δq]
-      for (int k = khi - 1; k >= klo; --k)
-        for (int j = jhi - 1; j >= jlo; --j) {
-          long o = L.at(b.lo[0], j, k);
-          if (gs) {
-            minus_res(o);
-            lines_jk(+1.0, 1.0, j, k, o);
-            if (act[0]) neighbour(+1.0, 1.0, 0, o - 1);
-            lines_jk(-1.0, -1.0, j, k, o);
-          } else {
-            for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, 0.0);
-            lines_jk(-1.0, 1.0, j, k, o);
-          }
-          coeffs(-1, !gs, false, j, k, o);
-          lusgs_line_solve(-1, line.c, b.qw(b.dq, o), n);
-          unmask(o);
-        }
-    }
-  });
+  // The split of the Jacobians is chosen once; the sweep is the same for both.
+  if (prm.implicit == Implicit::block_lusgs)
+    sweep_chunks(b, prm, BlockSplit(b, prm, tt), split, nch);
+  else
+    sweep_chunks(b, prm, ScalarSplit(b, prm, tt), split, nch);
   for (std::size_t e = 0; e < ends.size(); ++e)
     for (int c = 0; c < 12; ++c) b.S[c][ends[e]] = ends_saved[e][std::size_t(c)];
   // Closed domain: the pressure level stays where it was (a uniform shift is invisible to the
