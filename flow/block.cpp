@@ -123,6 +123,33 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
         }
       }
   }
+  // Zero-thickness rows of a slit face that another row sets (a wing's root and tip stations,
+  // where the wall closes onto the sheet): every node coincides with its mirror, so for the
+  // coordinates the face is the sheet there too and the ghosts fold. The metrics of the sheet's
+  // nodes next to such a row read its ghosts (S^i, S^k through the cross derivatives): with
+  // extrapolated ghosts they came from another geometry than the mirror metrics copied below
+  // the sheet, and Σ δ S = 0 failed there by 4 % (free stream not preserved).
+  std::array<std::vector<char>, 6> sheet_row;
+  for (int f = 0; f < 6; ++f) {
+    if (b.fold[std::size_t(f)] < 0) continue;
+    const int d = f / 2, p = b.fold[std::size_t(f)], q = 3 - d - p;
+    sheet_row[std::size_t(f)].assign(std::size_t(n[q]), 1);
+    for (int jq = 0; jq < n[q]; ++jq)
+      for (int jp = 0; jp < n[p] && sheet_row[std::size_t(f)][std::size_t(jq)]; ++jp) {
+        int idx[3], mi[3];
+        idx[d] = mi[d] = f % 2 == 0 ? 0 : n[d] - 1; idx[q] = mi[q] = jq; idx[p] = jp; mi[p] = mirror(f, jp);
+        auto p0 = gp.at(idx[0], idx[1], idx[2]), p1 = gp.at(mi[0], mi[1], mi[2]);
+        double s2 = 0;
+        for (int e = 0; e < 3; ++e) s2 += (p1[e] - p0[e]) * (p1[e] - p0[e]);
+        if (!(std::sqrt(s2) <= 1e-10 * ext)) sheet_row[std::size_t(f)][std::size_t(jq)] = 0;
+      }
+  }
+  auto coord_ghost = [&](int f, const int idx[3]) {
+    const Ghost t = row_at(f, idx)->ghost;
+    if (t == Ghost::fold || b.fold[std::size_t(f)] < 0) return t;
+    const int q = 3 - f / 2 - b.fold[std::size_t(f)];
+    return sheet_row[std::size_t(f)][std::size_t(std::clamp(idx[q], 0, n[q] - 1))] ? Ghost::fold : t;
+  };
   auto on_axis = [&](int i, int j, int k) {
     const int idx[3] = {i, j, k};
     for (int f = 0; f < 6; ++f)
@@ -148,7 +175,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
         const int f = face_id(d, side);
         int lidx[3];
         lidx[d] = 0; lidx[a] = ja; lidx[bb] = jb;
-        const Ghost t = row_at(f, lidx)->ghost;
+        const Ghost t = coord_ghost(f, lidx);
         int edge = side == 0 ? 0 : n[d] - 1, dirn = side == 0 ? -1 : 1;
         // slit: layer g outside is layer g inside the mirror line
         auto mirror_at = [&](int m) {

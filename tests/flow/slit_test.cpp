@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -134,16 +135,20 @@ std::vector<Block> hover_g1_wings(Bc planform) {
 
 TEST(Slit, HoverG1WingGridAcceptedWithItsSheets) { EXPECT_EQ(hover_g1_wings(bc_kind("wall")).size(), 2u); }
 
-// Known defect (not yet found): uniform flow drifts by 0.02 on this grid with the planform held
-// (Dirichlet) in 2 steps of 5 pseudo-iterations, static grid, while the plate grid above keeps it
-// to 1e-12. Disabled until found; see the branch report.
-TEST(SlitVerify, DISABLED_FreeStreamOnHoverG1WingGrid) {
+// Uniform flow on the wing grid with the planform held (Dirichlet), static grid. The sheet's
+// nodes next to the zero-thickness root and tip stations read those rows' coordinate ghosts
+// through their cross metrics; extrapolated there (the wall's ghost rule) they broke Σ δ S = 0
+// at k_root − 1 and k_tip + 1 by 4 % and the flow drifted by 0.02. Free stream is exact for the
+// discrete scheme when the identity holds, so the drift is round-off (the plate's bound).
+TEST(SlitVerify, FreeStreamOnHoverG1WingGrid) {
   for (Block& b : hover_g1_wings(bc_kind("dirichlet"))) {
     const std::string name = b.name;
     const auto d = test::free_stream_drift(std::move(b), FlowParams{}, PrescribedMotion{}, 0.1, {0.4, -0.3, 0.2}, 2);
+    std::printf("%s worst %.3e\n", name.c_str(), d.worst);
     EXPECT_LE(d.worst, 1e-12) << name;
   }
 }
+
 
 }  // namespace
 }  // namespace flapsim::flow
