@@ -64,26 +64,6 @@ struct Flapping {
   }
 };
 
-// The flow solver has no slit treatment yet (docs/numerics.md §9.3): on the sheet past root and
-// tip (and at the zero-thickness root station) a wing grid's upper and lower j = 0 points
-// coincide, so 1/J = 0 there. For timing, such sections are opened: their two sides are
-// pushed apart along y_w by 0.003 c, less outwards.
-void open_sheet(kernels::GridPoints& g) {
-  const int mid = (g.ni - 1) / 2;
-  for (int k = 0; k < g.nk; ++k) {
-    double t = 0;
-    for (int i = 0; i < g.ni; ++i) t = std::max(t, std::fabs(g.at(i, 0, k)[1]));
-    if (t > 1e-6) continue;
-    for (int j = 0; j < g.nj; ++j)
-      for (int i = 0; i < g.ni; ++i) {
-        auto p = g.at(i, j, k);
-        const double side = (i == 0 || i == mid || i == g.ni - 1) ? 0.0 : (i < mid ? 1.0 : -1.0);
-        p[1] += 0.003 * side * (1.0 - double(j) / (g.nj - 1));
-        g.set(i, j, k, p);
-      }
-  }
-}
-
 MultiBlockSetup hawkmoth(int threads) {
   const char* env = std::getenv("FLAPSIM_CASE");
   const Case c = Case::load(env ? env : "cases/hawkmoth/hover-g1.toml");
@@ -98,12 +78,16 @@ MultiBlockSetup hawkmoth(int threads) {
     if (mb.axes) {   // background: far field all round
       for (auto& b : bc) b.type = bc_kind("farfield");
       s.motion.emplace_back();
-    } else {         // wing grid: O cut periodic, wall at j = 0, overset outer, root and tip faces
+    } else {         // wing grid: O cut periodic, j = 0 the sheet (slit) with the planform a wall
+                     // part (docs/numerics.md, "Slit"), overset outer, root and tip faces
       bc[0].type = bc[1].type = bc_kind("periodic");
-      bc[2].type = bc_kind("wall");
+      bc[2].type = bc_kind("slit");
+      bc[2].part = bc_kind("wall");
+      bc[2].part_dir = 2;
+      bc[2].part_lo = mb.wall.k0;
+      bc[2].part_hi = mb.wall.k1;
       of = {false, false, false, true, true, true};
       wk = {mb.wall.k0, mb.wall.k1};
-      open_sheet(mb.grid);
       const int sd = side;
       side = -side;
       s.motion.emplace_back([f, sd](double t) { return f.at(t, sd, 0.3); });

@@ -30,6 +30,9 @@ struct FaceBc {
   Bc row(int t) const { return part != nullptr && t >= part_lo && t <= part_hi ? part : type; }
   // The row at a node index (only the tangential components are read).
   Bc row(const int idx[3]) const { return part != nullptr ? row(idx[part_dir]) : type; }
+  // A no-slip body surface on all or part of the face (loads, hole cutting: the caller gives the
+  // part's range, as wall_k).
+  bool solid() const { return type->solid || (part != nullptr && part->solid); }
 };
 
 // Index of a face: 2·direction + side (0 low, 1 high).

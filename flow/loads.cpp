@@ -15,7 +15,7 @@ Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref, st
   const auto& L = b.L;
   Loads out;
   for (int f = 0; f < 6; ++f) {
-    if (!b.bc[std::size_t(f)].type->solid) continue;
+    if (!b.bc[std::size_t(f)].solid()) continue;   // a sub-face's too (wall_k its range)
     const int d = f / 2, side = f % 2, ta = (d + 1) % 3, tb = (d + 2) % 3;
     const int edge = side == 0 ? 0 : L.n(d) - 1, in = side == 0 ? 1 : -1;
     const double sgn = side == 0 ? 1.0 : -1.0;

@@ -23,7 +23,7 @@ HoleCutter::HoleCutter(const std::vector<flow::Block>& blocks, const std::vector
     const flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     for (int f = 0; f < 6; ++f) {
-      if (!b.bc[std::size_t(f)].type->solid) continue;
+      if (!b.bc[std::size_t(f)].solid()) continue;   // a sub-face's too (wall_k its range)
       const int d = f / 2, side = f % 2, a = (d + 1) % 3, c = (d + 2) % 3;
       Wall w;
       w.block = bi;

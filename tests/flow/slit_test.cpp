@@ -135,7 +135,7 @@ std::vector<Block> hover_g1_wings(Bc planform) {
 
 TEST(Slit, HoverG1WingGridAcceptedWithItsSheets) { EXPECT_EQ(hover_g1_wings(bc_kind("wall")).size(), 2u); }
 
-// Uniform flow on the wing grid with the planform held (Dirichlet), static grid. The sheet's
+// Uniform flow on the moving wing grid with the planform held (Dirichlet). The sheet's
 // nodes next to the zero-thickness root and tip stations read those rows' coordinate ghosts
 // through their cross metrics; extrapolated there (the wall's ghost rule) they broke Σ δ S = 0
 // at k_root − 1 and k_tip + 1 by 4 % and the flow drifted by 0.02. Free stream is exact for the
@@ -143,12 +143,15 @@ TEST(Slit, HoverG1WingGridAcceptedWithItsSheets) { EXPECT_EQ(hover_g1_wings(bc_k
 TEST(SlitVerify, FreeStreamOnHoverG1WingGrid) {
   for (Block& b : hover_g1_wings(bc_kind("dirichlet"))) {
     const std::string name = b.name;
-    const auto d = test::free_stream_drift(std::move(b), FlowParams{}, PrescribedMotion{}, 0.1, {0.4, -0.3, 0.2}, 2);
+    PrescribedMotion m;
+    m.velocity = {0.3, -0.2, 0.1};
+    m.omega = {0.4, 0.7, -1.1};
+    const auto d = test::free_stream_drift(std::move(b), FlowParams{}, m, 0.1, {0.4, -0.3, 0.2}, 2);
     std::printf("%s worst %.3e\n", name.c_str(), d.worst);
-    EXPECT_LE(d.worst, 1e-12) << name;
+    EXPECT_LE(d.worst, 1e-12) << name;   // round-off, as on the plate grid
+    EXPECT_GT(d.travelled, 0.01) << name;
   }
 }
-
 
 }  // namespace
 }  // namespace flapsim::flow
