@@ -46,6 +46,13 @@ int run_case(Case& c, const RunOptions& o) {
     if (model == "quasi-steady") return run_flight(c, o);
     throw InputError(c.file(), "aero.model", "\"quasi-steady\" (the aerodynamic model flapsim run has)", model);
   }
+  // No table says the kind: a misspelled one ([fligth]) gets the nearest kind-defining name.
+  for (const std::string& k : c.top_keys()) {
+    const std::string near = nearest_name(k, {"flow", "block", "flight"});
+    if (!near.empty())
+      throw InputError(c.file(), k, "a case of a known kind: [[block]] tables (overset), a [flow] table (flow) or a [flight] table (flight)",
+                       "[" + k + "] (did you mean [" + near + "]?)");
+  }
   throw InputError(c.file(), "", "a case of a known kind: [[block]] tables (overset), a [flow] table (flow) or a [flight] table (flight)");
 }
 

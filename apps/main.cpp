@@ -24,7 +24,8 @@ std::shared_ptr<CaseOptions> add_case_options(CLI::App& sub, const std::string& 
   auto o = std::make_shared<CaseOptions>();
   sub.add_option("case", o->case_file, "case file (TOML)")->required();
   sub.add_option("--out", o->out, "output folder (default out/<case-name>/)");
-  sub.add_option("--threads", o->threads, threads_help);
+  // 0 or less is no thread count (all cores is the option left out); the bound catches a typo.
+  sub.add_option("--threads", o->threads, threads_help)->check(CLI::Range(1, 1 << 16));
   return o;
 }
 

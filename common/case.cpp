@@ -1,7 +1,10 @@
 #include "common/case.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -12,6 +15,10 @@ static const toml::table kEmpty;
 Case Case::load(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file))
     throw InputError(file.string(), "", "an existing case file (TOML)", "no such file");
+  // A directory or a device (/dev/zero) is no case file: refuse it before reading it.
+  if (!std::filesystem::is_regular_file(file))
+    throw InputError(file.string(), "", "a TOML case file (a regular file)",
+                     std::filesystem::is_directory(file) ? "a directory" : "not a regular file");
   Case c;
   c.st_ = std::make_shared<State>();
   c.st_->file = file.string();
@@ -54,6 +61,33 @@ std::string Case::name() const {
                      "a plain file name of 1 to 128 printable characters, no '/' or '\\', not '.' or '..'",
                      n.size() > 64 ? n.substr(0, 64) + "..." : n);
   return n;
+}
+
+std::vector<std::string> Case::top_keys() const {
+  std::vector<std::string> k;
+  for (auto&& [key, v] : st_->doc) k.emplace_back(key.str());
+  return k;
+}
+
+std::string nearest_name(const std::string& name, const std::vector<std::string>& known) {
+  auto lower = [](std::string s) { for (char& ch : s) ch = char(std::tolower((unsigned char)ch)); return s; };
+  const std::string a = lower(name);
+  std::string best;
+  std::size_t best_d = 3;   // farther than 2 edits is no misspelling
+  for (const std::string& k : known) {
+    const std::string b = lower(k);
+    // Damerau–Levenshtein (optimal string alignment): a swap of two letters is one edit.
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    if (d[a.size()][b.size()] < best_d && name != k) { best_d = d[a.size()][b.size()]; best = k; }
+  }
+  return best;
 }
 
 std::string Case::dump() const {
@@ -108,16 +142,19 @@ static void walk_unused(const Case::State& st, const toml::table& t, const std::
     std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (!st.used.count(path)) {
       std::string known;
+      std::vector<std::string> names;
       std::string pre = prefix.empty() ? "" : prefix + ".";
       for (const auto& u : st.used) {
         if (u.rfind(pre, 0) != 0) continue;
         std::string rest = u.substr(pre.size());
         if (rest.empty() || rest.find('.') != std::string::npos || rest.find('[') != std::string::npos) continue;
         known += (known.empty() ? "" : ", ") + rest;
+        names.push_back(rest);
       }
+      const std::string near = nearest_name(std::string(k.str()), names);
       throw InputError(st.file, path, known.empty() ? "no such key here (unknown key)"
                                                     : "one of the known keys: " + known,
-                       "an unknown key");
+                       near.empty() ? "an unknown key" : "an unknown key (did you mean " + pre + near + "?)");
     }
     if (auto* sub = v.as_table()) walk_unused(st, *sub, path);
     if (auto* arr = v.as_array()) {
@@ -221,6 +258,20 @@ long Section::get(std::string_view key, long def) const {
   return long(*v);
 }
 
+// Integers are read as 64 bits and checked against the target's range, so 2^32 + 17 is refused
+// (reported as written), never read as 17.
+int Section::get(std::string_view key, int def) const {
+  return int(in_range(key, def, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
+
+long Section::in_range(std::string_view key, long def, long lo, long hi, const std::string& why) const {
+  const long v = get(key, def);
+  if (v < lo || v > hi)
+    fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + (why.empty() ? "" : " (" + why + ")"),
+         std::to_string(v));
+  return v;
+}
+
 bool Section::get(std::string_view key, bool def) const {
   const toml::node* n = node(key);
   if (!n) return def;
@@ -246,6 +297,7 @@ std::vector<double> Section::get(std::string_view key, const std::vector<double>
   for (std::size_t i = 0; i < a->size(); ++i) {
     auto v = as_number(*a->get(i));
     if (!v) fail(key, "an array of numbers", "element " + std::to_string(i) + " of type " + type_name(*a->get(i)));
+    if (!std::isfinite(*v)) fail(key, "an array of finite numbers", "element " + std::to_string(i) + " is nan or inf");
     out.push_back(*v);
   }
   return out;
@@ -306,6 +358,13 @@ long Section::positive(std::string_view key, long def) const {
   long v = get(key, def);
   if (v <= 0) fail(key, "a positive integer", std::to_string(v));
   return v;
+}
+
+int Section::positive(std::string_view key, int def) const {
+  const long v = positive(key, long(def));
+  if (v > std::numeric_limits<int>::max())
+    fail(key, "a positive integer <= " + std::to_string(std::numeric_limits<int>::max()), std::to_string(v));
+  return int(v);
 }
 
 std::string Section::choice(std::string_view key, const char* def,

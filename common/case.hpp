@@ -29,6 +29,8 @@ class Case {
   std::string name() const;
   // Throws InputError for the first key that no reader asked for.
   void check_all_used() const;
+  // The keys (and tables) at the top of the document, in file order.
+  std::vector<std::string> top_keys() const;
   // The parsed document as TOML text (echoed into outputs).
   std::string dump() const;
   // A fresh copy of this case (nothing marked used) with values replaced or added: `set` maps
@@ -47,6 +49,10 @@ class Case {
   std::shared_ptr<State> st_;
 };
 
+// The name of `known` closest to `name` (edit distance at most 2, ignoring case), "" if none:
+// the "did you mean" of a misspelled key or table.
+std::string nearest_name(const std::string& name, const std::vector<std::string>& known);
+
 // A table inside a case (the root, a [table], or one element of an [[array]]).
 class Section {
  public:
@@ -63,7 +69,7 @@ class Section {
 
   double get(std::string_view key, double def) const;
   long get(std::string_view key, long def) const;
-  int get(std::string_view key, int def) const { return int(get(key, long(def))); }
+  int get(std::string_view key, int def) const;   // InputError outside int's range (no truncation)
   bool get(std::string_view key, bool def) const;
   std::string get(std::string_view key, const char* def) const;
   std::string get(std::string_view key, const std::string& def) const { return get(key, def.c_str()); }
@@ -78,7 +84,9 @@ class Section {
   // Checked reads: value > 0 (or >= lo) else InputError naming the key.
   double positive(std::string_view key, double def) const;
   long positive(std::string_view key, long def) const;
-  int positive(std::string_view key, int def) const { return int(positive(key, long(def))); }
+  int positive(std::string_view key, int def) const;
+  // An integer in [lo, hi] else InputError naming the key, the range and the value as written.
+  long in_range(std::string_view key, long def, long lo, long hi, const std::string& why = "") const;
   // A string from a fixed set.
   std::string choice(std::string_view key, const char* def, std::initializer_list<const char*> allowed) const;
 

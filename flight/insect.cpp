@@ -255,6 +255,12 @@ Insect parse_insect(const Section& root, const std::filesystem::path& dir, const
       w.hinge = hinge;
       ins.wings.push_back(w);
     }
+    // A wing's name names its output columns and files: one each.
+    const std::size_t added = ins.wings.size() - (pair ? 2 : 1);
+    for (std::size_t n = added; n < ins.wings.size(); ++n)
+      for (std::size_t a = 0; a < added; ++a)
+        if (ins.wings[a].name == ins.wings[n].name)
+          sw.fail("name", "a wing name no other [[wing]] has", "a second \"" + ins.wings[n].name + "\"");
   }
   return ins;
 }

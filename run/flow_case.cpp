@@ -1,6 +1,7 @@
 #include "run/flow_case.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "meshgen/boxes.hpp"
 
@@ -8,11 +9,24 @@ namespace flapsim::run {
 
 bool is_flow_case(const Case& c) { return c.root().is_table("flow"); }
 
+void check_block_points(const Section& s, const char* key, double points) {
+  if (points > double(kMaxBlockPoints)) {
+    char got[64];
+    std::snprintf(got, sizeof got, "%.0f points", points);
+    s.fail(key, "at most " + std::to_string(kMaxBlockPoints) + " (2^27) points in one block (ni·nj·nk)", got);
+  }
+}
+
 std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def) {
   auto v = s.get(key, std::vector<long>{def[0], def[1], def[2]});
   if (v.size() != 3) s.fail(key, "an array of 3 integers", std::to_string(v.size()) + " values");
-  for (long x : v)
+  double points = 1;   // each count <= 2^27 below, so the product is exact enough in a double
+  for (long x : v) {
     if (x <= 0) s.fail(key, "3 positive integers", std::to_string(x));
+    if (x > kMaxBlockPoints) s.fail(key, "3 integers of at most " + std::to_string(kMaxBlockPoints) + " (2^27) each", std::to_string(x));
+    points *= double(x);
+  }
+  check_block_points(s, key, points);
   return {int(v[0]), int(v[1]), int(v[2])};
 }
 
@@ -56,6 +70,7 @@ FlowControls read_flow_controls(const Section& root) {
   c.prm.kappa = fl.get("kappa", 1.0 / 3.0);
   if (c.prm.kappa < -1 || c.prm.kappa > 1) fl.fail("kappa", "a number in [-1, 1] (1/3: third order)", std::to_string(c.prm.kappa));
   c.prm.entropy = fl.get("entropy_fix", 0.0);
+  if (c.prm.entropy < 0) fl.fail("entropy_fix", "a fraction >= 0 of the spectral radius", std::to_string(c.prm.entropy));
 
   Section in = root.sub("initial");
   c.p0 = in.get("pressure", 0.0);
@@ -79,6 +94,9 @@ FlowControls read_flow_controls(const Section& root) {
     so.fail("sweeps", "1 with implicit = \"lu-sgs\" (more sweeps need the block split)", std::to_string(c.prm.sweeps));
   c.pc.max_iterations = so.positive("max_iterations", c.steady ? 20000 : 50);
   c.pc.min_iterations = so.positive("min_iterations", 1);
+  if (c.pc.min_iterations > c.pc.max_iterations)
+    so.fail("min_iterations", "solver.min_iterations <= solver.max_iterations (" + std::to_string(c.pc.max_iterations) + ")",
+            std::to_string(c.pc.min_iterations));
   c.pc.tolerance = so.positive("tolerance", c.steady ? 1e-6 : 1e-3);
   c.pc.tol_div = so.positive("divergence", c.steady ? 1e-5 : 1e-3);
 

@@ -39,6 +39,10 @@ struct FlowCase : FlowControls {
 
 // Shared case readers: 3 positive integers; the keys of a verification box (points, lo, hi,
 // cluster, wave) of the table `s`.
+// A block holds at most kMaxBlockPoints points (docs/cases.md), checked when the dimensions are
+// read, before anything is allocated; check_block_points fails naming `key` above it.
+inline constexpr long kMaxBlockPoints = 1L << 27;
+void check_block_points(const Section& s, const char* key, double points);
 std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def);
 meshgen::BoxSpec read_box_spec(const Section& s, std::array<int, 3> default_points);
 

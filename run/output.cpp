@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -63,15 +64,16 @@ void write_line_probe(const std::filesystem::path& path, const std::vector<Probe
 
 std::vector<LineProbe> read_probes(const Section& root) {
   std::vector<LineProbe> out;
+  std::set<std::string> names;   // a probe's name is its CSV file: one each
   for (Section p : root.array("probe")) {
     LineProbe lp;
     lp.name = p.require_string("name");
     if (lp.name.empty() || lp.name.find('/') != std::string::npos) p.fail("name", "a non-empty file name without '/'", lp.name);
+    if (!names.insert(lp.name).second) p.fail("name", "a probe name no other [[probe]] has", "a second \"" + lp.name + "\"");
     p.choice("type", "line", {"line"});
     lp.from = p.get("from", lp.from);
     lp.to = p.get("to", lp.to);
-    lp.points = p.positive("points", 101);
-    if (lp.points < 2) p.fail("points", "at least 2 points on a line probe", std::to_string(lp.points));
+    lp.points = int(p.in_range("points", 101, 2, kMaxProbePoints, "points on a line probe"));
     out.push_back(lp);
   }
   return out;

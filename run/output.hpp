@@ -34,6 +34,8 @@ struct LineProbe {
   int points = 101;
 };
 // The [[probe]] tables of a case (docs/cases.md).
+// Probe names are unique; a line has 2 .. kMaxProbePoints points (docs/cases.md).
+inline constexpr long kMaxProbePoints = 1L << 20;
 std::vector<LineProbe> read_probes(const Section& root);
 // Samples each probe with `sample`, writes out/probes/<name>.csv and puts the extrema along
 // it into results["probes"][name] ({p,u,v,w}_{min,max}: scalar results a grid study can

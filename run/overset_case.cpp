@@ -1,5 +1,7 @@
 #include "run/overset_case.hpp"
 
+#include <set>
+
 #include "common/error.hpp"
 #include "run/output.hpp"
 #include "flow/verification_blocks.hpp"
@@ -20,8 +22,10 @@ OversetCase read_overset_case(Case& c) {
   Section root = c.root();
   oc.file = c.file();
   oc.name = c.name();
+  std::set<std::string> names;   // block names name output files: one each
   for (Section b : root.array("block")) {
     const std::string name = b.require_string("name");
+    if (!names.insert(name).second) b.fail("name", "a block name no other [[block]] has", "a second \"" + name + "\"");
     const std::string type = b.choice("type", "box", {"box", "stretched", "cylinder", "sphere"});
     flow::Block blk;
     graph::OversetFaces of{};
@@ -37,10 +41,18 @@ OversetCase read_overset_case(Case& c) {
       const double h = b.positive("spacing", 0.1), ratio = b.positive("ratio", 1.1);
       if (ratio < 1 || ratio > 1.5) b.fail("ratio", "a growth ratio in [1, 1.5]", std::to_string(ratio));
       std::array<std::vector<double>, 3> ax;
+      double core = 1;   // the uniform core alone has ∏ (core_hi − core_lo)/spacing points: bound it before building the axes
       for (int d = 0; d < 3; ++d) {
         if (!(lo[d] <= clo[d] && clo[d] < chi[d] && chi[d] <= hi[d])) b.fail("core_lo", "lo <= core_lo < core_hi <= hi on every axis", "axis " + std::to_string(d));
-        ax[std::size_t(d)] = meshgen::stretched_axis(lo[d], clo[d], chi[d], hi[d], h, ratio);
+        core *= (chi[d] - clo[d]) / h;
       }
+      check_block_points(b, "spacing", core);
+      double points = 1;
+      for (int d = 0; d < 3; ++d) {
+        ax[std::size_t(d)] = meshgen::stretched_axis(lo[d], clo[d], chi[d], hi[d], h, ratio);
+        points *= double(ax[std::size_t(d)].size());
+      }
+      check_block_points(b, "spacing", points);
       read_bc();
       blk = flow::make_block(meshgen::axes_grid(ax, name), bc, oc.file);
     } else if (type == "box") {
@@ -80,7 +92,8 @@ OversetCase read_overset_case(Case& c) {
   }
   Section ov = root.sub("overset");
   oc.setup.overset.hole_margin = ov.get("hole_margin", 0.0);
-  oc.setup.overset.fringe_layers = ov.positive("fringe_layers", 2);
+  // More layers make the donor search slow without gain (10 takes a second, 20 over a minute).
+  oc.setup.overset.fringe_layers = int(ov.in_range("fringe_layers", 2, 1, 4, "receiver node layers"));
   oc.setup.overset.max_orphans = ov.get("max_orphans", 0L);
   if (oc.setup.overset.hole_margin < 0) ov.fail("hole_margin", "a distance >= 0", std::to_string(oc.setup.overset.hole_margin));
 

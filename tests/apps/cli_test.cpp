@@ -71,3 +71,30 @@ points = 9
   for (const char* f : {"summary.json", "history.csv", "probes/mid.csv", "fields/flow.pvd", "checkpoint/small.bin"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 }
+
+// Hostile command lines and case files (issue 12): exit 2 naming the option, table or path.
+TEST(Cli, NonPositiveThreadsExitTwoNamingTheOption) {
+  auto p = write_case("threads.toml", "[flow]\n[grid]\npoints = [9, 9, 2]\n");
+  for (const char* n : {"0", "-1"}) {
+    Result r = run_cli("run " + p.string() + " --threads " + n + " --out " + (p.parent_path() / "threads-out").string());
+    EXPECT_EQ(r.code, 2) << n;
+    EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+  }
+}
+
+TEST(Cli, MisspelledTableNamesTheNearestKnownTable) {
+  auto p = write_case("fligth.toml", "[fligth]\nwingbeats = 2.0\n");
+  Result r = run_cli("run " + p.string() + " --out " + (p.parent_path() / "fligth-out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("fligth.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean [flight]?"), std::string::npos) << r.err;
+}
+
+TEST(Cli, DirectoryOrDeviceAsCaseFileExitsTwoNamingThePath) {
+  for (const std::string path : {fs::path(FLAPSIM_BINARY_DIR).string(), std::string("/dev/zero")}) {
+    Result r = run_cli("run " + path + " --out " + (fs::path(FLAPSIM_BINARY_DIR) / "test-out" / "cli" / "dev-out").string());
+    EXPECT_EQ(r.code, 2) << path;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("TOML case file"), std::string::npos) << r.err;
+  }
+}

@@ -1,4 +1,5 @@
 // Case files: typed reads, defaults, and the unknown-key / wrong-type errors (exit-2 contract).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -111,4 +112,67 @@ TEST(Case, NameThatWouldLeaveTheOutputFolderIsRejectedNamingTheKey) {
   }
   EXPECT_EQ(Case::from_string("[case]\nname = \"hawkmoth-hover_g1.v2\"\n", "ok.toml").name(), "hawkmoth-hover_g1.v2");
   EXPECT_EQ(Case::from_string("", "dir/plain.toml").name(), "plain");
+}
+
+// Hostile input (issue 12): integers are read as 64 bits and checked against the target type,
+// so a value past 2^32 is refused as written, never truncated or wrapped.
+TEST(Case, IntegerOutsideTheTargetRangeIsRefusedAsWritten) {
+  auto c = Case::from_string("[s]\nn = 4294967297\nm = 4294967296\nk = -5\nok = 7\n", "big.toml");
+  const Section s = c.root().sub("s");
+  auto expect_refused = [&](auto read, const std::string& key, const std::string& as_written) {
+    try {
+      (void)read();
+      ADD_FAILURE() << key << " accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(e.key, key) << m;
+      EXPECT_NE(m.find("big.toml"), std::string::npos) << m;
+      EXPECT_NE(m.find("got " + as_written), std::string::npos) << m;
+    }
+  };
+  expect_refused([&] { return s.get("n", 0); }, "s.n", "4294967297");
+  expect_refused([&] { return s.positive("m", 1); }, "s.m", "4294967296");
+  expect_refused([&] { return s.in_range("k", 1L, 1L, 4L); }, "s.k", "-5");
+  EXPECT_EQ(s.in_range("ok", 1L, 1L, 10L), 7);
+  EXPECT_EQ(s.get("n", 0L), 4294967297L);   // a long target holds it
+}
+
+TEST(Case, NanInAnArrayOfNumbersNamesTheKey) {
+  auto c = Case::from_string("[initial]\nvelocity = [nan, 0.0, 0.0]\nv = [1.0, inf]\n", "nan.toml");
+  try {
+    (void)c.root().sub("initial").get("velocity", std::array<double, 3>{0, 0, 0});
+    ADD_FAILURE() << "nan accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key, "initial.velocity") << e.what();
+    EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)c.root().sub("initial").get("v", std::vector<double>{}), InputError);
+}
+
+TEST(Case, DirectoryOrDeviceIsNoCaseFile) {
+  for (const std::string path : {std::string(FLAPSIM_BINARY_DIR), std::string("/dev/zero")}) {
+    try {
+      (void)Case::load(path);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(path), std::string::npos) << m;
+      EXPECT_NE(m.find("TOML case file"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(Case, UnknownKeyNamesTheNearestKnownKey) {
+  EXPECT_EQ(nearest_name("fligth", {"flow", "block", "flight"}), "flight");
+  EXPECT_EQ(nearest_name("Flow", {"flow", "block", "flight"}), "flow");
+  EXPECT_EQ(nearest_name("output", {"flow", "block", "flight"}), "");   // not a misspelling
+  auto c = Case::from_string("[solver]\nmax_iteratons = 5\n", "typo.toml");
+  (void)c.root().sub("solver").get("max_iterations", 1);
+  (void)c.root().sub("solver").get("tolerance", 1.0);
+  try {
+    c.check_all_used();
+    ADD_FAILURE() << "typo accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean solver.max_iterations?"), std::string::npos) << e.what();
+  }
 }

@@ -74,6 +74,11 @@ TEST(Insect, UnknownKeyNonPositiveInertiaAndUnknownLawAreInputErrors) {
   EXPECT_EQ(err(base("Ixx = 3\n", "liang-sun")).key, "body.Ixx");
   EXPECT_EQ(err(base("Ixz = 2e-7\n", "liang-sun")).key, "body.Ixz");   // I_x I_z < I_xz²
   EXPECT_EQ(err(base("", "sinusoid")).key, "kinematics.law");
+  // A second wing of the same name (issue 12): its output would overwrite the first's.
+  const std::string wing = "[[wing]]\nname = \"fore\"\nmass_mg = 40\nlength_mm = 48\narea_mm2 = 880\nIx = 1e-9\nIy = 2e-8\nIz = 1.9e-8\ncm_mm = [17, 0, 0]\n";
+  const InputError dup = err(base("", "liang-sun") + wing + wing);
+  EXPECT_EQ(dup.key, "wing[2].name") << dup.what();
+  EXPECT_NE(std::string(dup.what()).find("fore_right"), std::string::npos) << dup.what();
 }
 
 // law = "fourier" in an insect file gives the series in degrees (a0 without the ½).

@@ -230,6 +230,33 @@ TEST(FlowRun, BadInputNamesFileAndKey) {
   expect_key("[flow]\n[time]\nmode = \"unsteady\"\nsteps = 0\n", "time.steps");
 }
 
+// Hostile input (issue 12): each refused naming the file, the key and, where a value is at
+// fault, the value as written or the limit it broke.
+TEST(FlowRun, HostileInputNamesKeyAndLimit) {
+  auto expect = [](const std::string& text, const std::string& key, const std::string& says) {
+    Case c = Case::from_string("[flow]\n" + text, "hostile.toml");
+    try {
+      run::read_flow_case(c);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, "hostile.toml");
+      EXPECT_EQ(e.key, key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  expect("[grid]\npoints = [4294967313, 17, 2]\n", "grid.points", "4294967313");   // not 17
+  expect("[grid]\npoints = [4294967297, 9, 2]\n", "grid.points", "4294967297");    // not "got 1"
+  expect("[grid]\npoints = [1000, 1000, 1000]\n", "grid.points", "134217728");     // 1e9 points
+  expect("[solver]\nmax_iterations = 4294967296\n", "solver.max_iterations", "4294967296");
+  expect("[solver]\nmax_iterations = 10\nmin_iterations = 20\n", "solver.min_iterations", "solver.max_iterations");
+  expect("entropy_fix = -1.0\n", "flow.entropy_fix", ">= 0");
+  expect("[initial]\nvelocity = [nan, 0.0, 0.0]\n", "initial.velocity", "finite");
+  expect("[freestream]\nvelocity = [1.0, nan, 0.0]\n", "freestream.velocity", "finite");
+  expect("[[probe]]\nname = \"a\"\nfrom = [nan, 0.0, 0.0]\n", "probe[0].from", "finite");
+  expect("[[probe]]\nname = \"a\"\npoints = 1000000000\n", "probe[0].points", "1048576");
+  expect("[[probe]]\nname = \"a\"\n[[probe]]\nname = \"a\"\n", "probe[1].name", "\"a\"");
+}
+
 TEST(FlowRun, LeftHandedGridIsRejectedWithCell) {
   kernels::GridPoints g("flipped", 5, 5, 5);
   for (int k = 0; k < 5; ++k)

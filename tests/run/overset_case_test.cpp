@@ -69,6 +69,35 @@ TEST(OversetCase, BadInputNamesTheKey) {
   EXPECT_THROW(read_overset_case(u), InputError);
 }
 
+// Hostile input (issue 12): a duplicate block name, too many fringe layers, oversized blocks.
+TEST(OversetCase, HostileInputNamesKeyAndLimit) {
+  auto expect = [](const std::string& extra, const std::string& key, const std::string& says) {
+    Case c = Case::from_string(std::string(base) + extra, "hostile.toml");
+    try {
+      read_overset_case(c);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, "hostile.toml");
+      EXPECT_EQ(e.key, key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  expect("\n[[block]]\nname = \"cyl\"\ntype = \"cylinder\"\n", "block[2].name", "\"cyl\"");
+  expect("\n[[block]]\nname = \"s\"\ntype = \"sphere\"\npoints = [100000, 41, 41]\n", "block[2].points", "134217728");
+  expect("\n[[block]]\nname = \"bg2\"\ntype = \"stretched\"\nspacing = 1e-7\n", "block[2].spacing", "134217728");
+  Case f = Case::from_string(std::string(base), "hostile.toml");
+  toml::table set;
+  set.insert("overset.fringe_layers", 100);
+  Case g = f.with(set, "hostile.toml");
+  try {
+    read_overset_case(g);
+    ADD_FAILURE() << "fringe_layers = 100 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key, "overset.fringe_layers") << e.what();
+    EXPECT_NE(std::string(e.what()).find("[1, 4]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(OversetCase, LineProbeCrossesBothBlocksAndSkipsTheBody) {
   // From the upstream background through the cylinder grid and the body to the wake: samples
   // inside the body (no block has a field donor there) are skipped; u in the probe CSV comes
