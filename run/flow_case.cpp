@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <unistd.h>
+
 #include "meshgen/boxes.hpp"
 
 namespace flapsim::run {
@@ -14,6 +16,22 @@ void check_block_points(const Section& s, const char* key, double points) {
     char got[64];
     std::snprintf(got, sizeof got, "%.0f points", points);
     s.fail(key, "at most " + std::to_string(kMaxBlockPoints) + " (2^27) points in one block (ni·nj·nk)", got);
+  }
+}
+
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 1e300;   // unknown: no bound
+}
+
+void check_run_memory(const Section& s, const char* key, double total_points, double memory) {
+  const double need = kBytesPerPoint * total_points;
+  if (need > memory) {
+    char e[160], got[96];
+    std::snprintf(e, sizeof e, "a run that fits in memory: %.0f points × %.0f bytes per point within the machine's %.1f GB",
+                  total_points, kBytesPerPoint, memory / 1e9);
+    std::snprintf(got, sizeof got, "an estimate of %.1f GB", need / 1e9);
+    s.fail(key, e, got);
   }
 }
 
@@ -111,7 +129,9 @@ FlowCase read_flow_case(Case& c) {
 
   Section g = root.sub("grid");
   std::string type = g.choice("type", "box", {"box"});
-  fc.grid = meshgen::box(read_box_spec(g, {33, 33, 2}), fc.name);
+  const meshgen::BoxSpec bs = read_box_spec(g, {33, 33, 2});
+  check_run_memory(g, "points", double(bs.n[0]) * bs.n[1] * bs.n[2]);
+  fc.grid = meshgen::box(bs, fc.name);
 
   Section bc = root.sub("bc");
   const char* faces[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};

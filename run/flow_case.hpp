@@ -43,6 +43,13 @@ struct FlowCase : FlowControls {
 // read, before anything is allocated; check_block_points fails naming `key` above it.
 inline constexpr long kMaxBlockPoints = 1L << 27;
 void check_block_points(const Section& s, const char* key, double points);
+// The run's memory estimate: kBytesPerPoint (the 62 doubles of a flow::Block per point: geometry,
+// metrics, q at three levels, residual, correction, source, spectral radii; ghosts and the
+// implicit operator's storage come on top) × the points of all blocks so far, against `memory`
+// bytes (default: the machine's physical memory, sysconf). InputError naming `key` above it.
+inline constexpr double kBytesPerPoint = 62 * 8;
+double physical_memory();
+void check_run_memory(const Section& s, const char* key, double total_points, double memory = physical_memory());
 std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def);
 meshgen::BoxSpec read_box_spec(const Section& s, std::array<int, 3> default_points);
 

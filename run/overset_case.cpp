@@ -23,6 +23,7 @@ OversetCase read_overset_case(Case& c) {
   oc.file = c.file();
   oc.name = c.name();
   std::set<std::string> names;   // block names name output files: one each
+  double total_points = 0;         // all blocks so far, checked against memory before each is built
   for (Section b : root.array("block")) {
     const std::string name = b.require_string("name");
     if (!names.insert(name).second) b.fail("name", "a block name no other [[block]] has", "a second \"" + name + "\"");
@@ -53,14 +54,17 @@ OversetCase read_overset_case(Case& c) {
         points *= double(ax[std::size_t(d)].size());
       }
       check_block_points(b, "spacing", points);
+      check_run_memory(b, "spacing", total_points += points);
       read_bc();
       blk = flow::make_block(meshgen::axes_grid(ax, name), bc, oc.file);
     } else if (type == "box") {
       meshgen::BoxSpec bs = read_box_spec(b, {33, 33, 33});
+      check_run_memory(b, "points", total_points += double(bs.n[0]) * bs.n[1] * bs.n[2]);
       read_bc();
       blk = flow::make_block(meshgen::box(bs, name), bc, oc.file);
     } else if (type == "sphere") {   // sphere O-grid about the x axis: wall at j = 0, overset outer face, axis poles
       auto n = read_positive3(b, "points", {33, 41, 33});
+      check_run_memory(b, "points", total_points += double(n[0]) * n[1] * n[2]);
       meshgen::SphereSpec ss;
       ss.ni = n[0]; ss.nj = n[1]; ss.nk = n[2];
       ss.first_layer = b.positive("first_layer", 0.01);
@@ -72,6 +76,7 @@ OversetCase read_overset_case(Case& c) {
       of[3] = true;
     } else {   // cylinder O-grid about the z axis: wall at j = 0, overset outer face, symmetry ends
       auto n = read_positive3(b, "points", {65, 33, 5});
+      check_run_memory(b, "points", total_points += double(n[0]) * n[1] * n[2]);
       const double r0 = b.positive("radius", 0.5), r1 = b.positive("outer_radius", 2.0), ratio = b.positive("ratio", 1.1);
       if (!(r1 > r0)) b.fail("outer_radius", "outer_radius > radius", std::to_string(r1));
       const double z0 = b.get("z_lo", 0.0), z1 = b.get("z_hi", 1.0);

@@ -257,6 +257,22 @@ TEST(FlowRun, HostileInputNamesKeyAndLimit) {
   expect("[[probe]]\nname = \"a\"\n[[probe]]\nname = \"a\"\n", "probe[1].name", "\"a\"");
 }
 
+// The memory estimate names the key and the machine's memory; a 1 GB machine stands in for
+// the real one (sysconf) so the test does not depend on where it runs.
+TEST(FlowRun, RunLargerThanMemoryNamesTheKeyAndTheEstimate) {
+  Case c = Case::from_string("[grid]\npoints = [400, 400, 400]\n", "mem.toml");
+  const Section g = c.root().sub("grid");
+  try {
+    run::check_run_memory(g, "points", 400.0 * 400 * 400, 1e9);
+    ADD_FAILURE() << "6.4e7 points (32 GB) fit in 1 GB";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key, "grid.points") << e.what();
+    EXPECT_NE(std::string(e.what()).find("1.0 GB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("31.7 GB"), std::string::npos) << e.what();   // 6.4e7 × 496 B
+  }
+  EXPECT_NO_THROW(run::check_run_memory(g, "points", 1e6, 1e9));   // 0.5 GB fits
+}
+
 TEST(FlowRun, LeftHandedGridIsRejectedWithCell) {
   kernels::GridPoints g("flipped", 5, 5, 5);
   for (int k = 0; k < 5; ++k)
