@@ -1,6 +1,9 @@
 #include "run/flow_case.hpp"
 
 #include <cmath>
+#include <cstdio>
+
+#include <unistd.h>
 
 #include "meshgen/boxes.hpp"
 
@@ -8,11 +11,40 @@ namespace flapsim::run {
 
 bool is_flow_case(const Case& c) { return c.root().is_table("flow"); }
 
+void check_block_points(const Section& s, const char* key, double points) {
+  if (points > double(kMaxBlockPoints)) {
+    char got[64];
+    std::snprintf(got, sizeof got, "%.0f points", points);
+    s.fail(key, "at most " + std::to_string(kMaxBlockPoints) + " (2^27) points in one block (ni·nj·nk)", got);
+  }
+}
+
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 1e300;   // unknown: no bound
+}
+
+void check_run_memory(const Section& s, const char* key, double total_points, double memory) {
+  const double need = kBytesPerPoint * total_points;
+  if (need > memory) {
+    char e[160], got[96];
+    std::snprintf(e, sizeof e, "a run that fits in memory: %.0f points × %.0f bytes per point within the machine's %.1f GB",
+                  total_points, kBytesPerPoint, memory / 1e9);
+    std::snprintf(got, sizeof got, "an estimate of %.1f GB", need / 1e9);
+    s.fail(key, e, got);
+  }
+}
+
 std::array<int, 3> read_positive3(const Section& s, const char* key, std::array<int, 3> def) {
   auto v = s.get(key, std::vector<long>{def[0], def[1], def[2]});
   if (v.size() != 3) s.fail(key, "an array of 3 integers", std::to_string(v.size()) + " values");
-  for (long x : v)
+  double points = 1;   // each count <= 2^27 below, so the product is exact enough in a double
+  for (long x : v) {
     if (x <= 0) s.fail(key, "3 positive integers", std::to_string(x));
+    if (x > kMaxBlockPoints) s.fail(key, "3 integers of at most " + std::to_string(kMaxBlockPoints) + " (2^27) each", std::to_string(x));
+    points *= double(x);
+  }
+  check_block_points(s, key, points);
   return {int(v[0]), int(v[1]), int(v[2])};
 }
 
@@ -56,6 +88,7 @@ FlowControls read_flow_controls(const Section& root) {
   c.prm.kappa = fl.get("kappa", 1.0 / 3.0);
   if (c.prm.kappa < -1 || c.prm.kappa > 1) fl.fail("kappa", "a number in [-1, 1] (1/3: third order)", std::to_string(c.prm.kappa));
   c.prm.entropy = fl.get("entropy_fix", 0.0);
+  if (c.prm.entropy < 0) fl.fail("entropy_fix", "a fraction >= 0 of the spectral radius", std::to_string(c.prm.entropy));
 
   Section in = root.sub("initial");
   c.p0 = in.get("pressure", 0.0);
@@ -79,6 +112,9 @@ FlowControls read_flow_controls(const Section& root) {
     so.fail("sweeps", "1 with implicit = \"lu-sgs\" (more sweeps need the block split)", std::to_string(c.prm.sweeps));
   c.pc.max_iterations = so.positive("max_iterations", c.steady ? 20000 : 50);
   c.pc.min_iterations = so.positive("min_iterations", 1);
+  if (c.pc.min_iterations > c.pc.max_iterations)
+    so.fail("min_iterations", "solver.min_iterations <= solver.max_iterations (" + std::to_string(c.pc.max_iterations) + ")",
+            std::to_string(c.pc.min_iterations));
   c.pc.tolerance = so.positive("tolerance", c.steady ? 1e-6 : 1e-3);
   c.pc.tol_div = so.positive("divergence", c.steady ? 1e-5 : 1e-3);
 
@@ -93,7 +129,9 @@ FlowCase read_flow_case(Case& c) {
 
   Section g = root.sub("grid");
   std::string type = g.choice("type", "box", {"box"});
-  fc.grid = meshgen::box(read_box_spec(g, {33, 33, 2}), fc.name);
+  const meshgen::BoxSpec bs = read_box_spec(g, {33, 33, 2});
+  check_run_memory(g, "points", double(bs.n[0]) * bs.n[1] * bs.n[2]);
+  fc.grid = meshgen::box(bs, fc.name);
 
   Section bc = root.sub("bc");
   const char* faces[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
