@@ -74,7 +74,6 @@ MultiBlockSetup hawkmoth(int threads) {
   for (auto& mb : gs.blocks) {
     std::array<FaceBc, 6> bc;
     OversetFaces of{};
-    std::array<int, 2> wk{0, -1};
     if (mb.axes) {   // background: far field all round
       for (auto& b : bc) b.type = bc_kind("farfield");
       s.motion.emplace_back();
@@ -87,14 +86,12 @@ MultiBlockSetup hawkmoth(int threads) {
       bc[2].part_lo = mb.wall.k0;
       bc[2].part_hi = mb.wall.k1;
       of = {false, false, false, true, true, true};
-      wk = {mb.wall.k0, mb.wall.k1};
       const int sd = side;
       side = -side;
       s.motion.emplace_back([f, sd](double t) { return f.at(t, sd, 0.3); });
     }
     s.blocks.push_back(make_block(mb.grid, bc, "hover-g1"));
     s.faces.push_back(of);
-    s.wall_k.push_back(wk);
   }
   s.overset.hole_margin = 0.02;
   s.overset.max_orphans = 1000000;   // timing only: a grid-design figure, reported not enforced

@@ -2,6 +2,7 @@
 // One structured block of the flow solution: geometry in its own (body) frame, the rigid
 // motion that places it in the earth frame, the flow variables at the BDF2 time levels and the
 // pseudo-time work arrays. Kernels see it only through views (kernels/*_K.hpp).
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -30,9 +31,16 @@ struct FaceBc {
   Bc row(int t) const { return part != nullptr && t >= part_lo && t <= part_hi ? part : type; }
   // The row at a node index (only the tangential components are read).
   Bc row(const int idx[3]) const { return part != nullptr ? row(idx[part_dir]) : type; }
-  // A no-slip body surface on all or part of the face (loads, hole cutting: the caller gives the
-  // part's range, as wall_k).
+  // A no-slip body surface on all or part of the face (loads, hole cutting: a node is on it
+  // where row(idx)->solid).
   bool solid() const { return type->solid || (part != nullptr && part->solid); }
+  // The index range [lo, hi] of the solid nodes along tangential direction dir of n nodes: a
+  // solid sub-face's range inside a face that is not solid itself (a wing's planform inside its
+  // sheet), else the whole line.
+  std::array<int, 2> solid_span(int dir, int n) const {
+    if (part != nullptr && part_dir == dir && part->solid && !type->solid) return {std::max(part_lo, 0), std::min(part_hi, n - 1)};
+    return {0, n - 1};
+  }
 };
 
 // Index of a face: 2·direction + side (0 low, 1 high).

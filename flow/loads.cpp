@@ -11,11 +11,12 @@ void Loads::add(const Loads& o) {
   power += o.power;
 }
 
-Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref, std::array<int, 2> wall_k) {
+Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref) {
   const auto& L = b.L;
   Loads out;
   for (int f = 0; f < 6; ++f) {
-    if (!b.bc[std::size_t(f)].solid()) continue;   // a sub-face's too (wall_k its range)
+    const FaceBc& fb = b.bc[std::size_t(f)];
+    if (!fb.solid()) continue;
     const int d = f / 2, side = f % 2, ta = (d + 1) % 3, tb = (d + 2) % 3;
     const int edge = side == 0 ? 0 : L.n(d) - 1, in = side == 0 ? 1 : -1;
     const double sgn = side == 0 ? 1.0 : -1.0;
@@ -23,20 +24,20 @@ Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref, st
       for (int ja = 0; ja < L.n(ta); ++ja) {
         int idx[3];
         idx[d] = edge; idx[ta] = ja; idx[tb] = jb;
-        const bool ranged = d != 2 && wall_k[1] >= wall_k[0];
-        const int k0 = ranged ? wall_k[0] : 0, k1 = ranged ? wall_k[1] : L.nk - 1;
-        if (idx[2] < k0 || idx[2] > k1) continue;
-        // trapezoidal weights: ½ on the end lines of each non-periodic face direction
+        if (!fb.row(idx)->solid) continue;
+        // trapezoidal weights: ½ on the end lines of the solid part in each non-periodic face direction
         double w = 1.0;
         for (int dir : {ta, tb}) {
-          const int lo = dir == 2 ? k0 : 0, hi = dir == 2 ? k1 : L.n(dir) - 1;
+          const auto [lo, hi] = fb.solid_span(dir, L.n(dir));
           if (!b.periodic(dir) && hi > lo && (idx[dir] == lo || idx[dir] == hi)) w *= 0.5;
         }
         const long o = L.at(idx[0], idx[1], idx[2]);
         const double J = b.geo[0][o];
         double nA[3];
         for (int c = 0; c < 3; ++c) nA[c] = sgn * b.S[4 * d + c][o];
-        if (nA[0] == 0 && nA[1] == 0 && nA[2] == 0) continue;   // an axis node: no area (and no ∂ξ/∂x)
+        // An axis node or a slit's end (a zero-thickness section's edge, 1/J = 0): a branch point
+        // of the map, no area and no ∂ξ/∂x (its S is zero only to round-off).
+        if (b.geo[1][o] == 0 || (nA[0] == 0 && nA[1] == 0 && nA[2] == 0)) continue;
         // ∂u_i/∂x_j = Σ_l ∂u_i/∂ξ^l ∂ξ^l/∂x_j with ∂ξ/∂x the inverse of ∂x/∂ξ, both from the
         // same differences (one-sided 2nd order across the wall, central along it) so the
         // wall gradient is consistent on stretched grids.

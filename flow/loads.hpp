@@ -17,7 +17,8 @@ struct Loads {
 };
 
 // Traction t = σ·n, σ = −p I + (1/Re)(∇u + ∇uᵀ); wall velocity u_w from the block's motion.
-// wall_k: k range of the wall on i and j wall faces (wing grids); k1 < k0: the whole face.
-Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref, std::array<int, 2> wall_k = {0, -1});
+// Over the solid nodes of every face: a wall face, or the wall sub-face of a face (a wing's
+// planform inside its sheet, FaceBc::part).
+Loads wall_loads(const Block& b, double re, const std::array<double, 3>& ref);
 
 }  // namespace flapsim::flow

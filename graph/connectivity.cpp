@@ -35,9 +35,8 @@ std::vector<long> receivers_of(const flow::Block& b) {
 }
 }  // namespace
 
-Connectivity::Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
-                           std::vector<std::array<int, 2>> wall_k)
-    : faces_(std::move(faces)), opt_(opt), holes_(blocks, wall_k, opt.hole_margin) {
+Connectivity::Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt)
+    : faces_(std::move(faces)), opt_(opt), holes_(blocks, opt.hole_margin) {
   const int nb = int(blocks.size());
   faces_.resize(std::size_t(nb), OversetFaces{});
   for (const auto& b : blocks) search_.push_back(std::make_unique<DonorSearch>(b));

@@ -30,9 +30,7 @@ struct ConnectivityStats {
 // body frames), updated every physical step after the blocks moved.
 class Connectivity {
  public:
-  // wall_k: per block, the k range of its wall (HoleCutter).
-  Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt,
-               std::vector<std::array<int, 2>> wall_k = {});
+  Connectivity(const std::vector<flow::Block>& blocks, std::vector<OversetFaces> faces, OversetOptions opt);
   // Hole cutting, fringes, donor search (warm-started), orphans; points that leave a hole get
   // q, qn and qnm1 interpolated from their donors. Sets Block::iblank. Throws RunError when
   // orphans exceed the threshold or a receiver finds no candidate donor at all.

@@ -16,14 +16,15 @@ P3 node(const kernels::FieldSet& x, long o) { return {x[0][o], x[1][o], x[2][o]}
 int wrap(int i, int n) { return ((i % n) + n) % n; }
 }  // namespace
 
-HoleCutter::HoleCutter(const std::vector<flow::Block>& blocks, const std::vector<std::array<int, 2>>& wall_k, double margin)
+HoleCutter::HoleCutter(const std::vector<flow::Block>& blocks, double margin)
     : margin_(margin) {
   const int nb = int(blocks.size());
   for (int bi = 0; bi < nb; ++bi) {
     const flow::Block& b = blocks[std::size_t(bi)];
     const Layout& L = b.L;
     for (int f = 0; f < 6; ++f) {
-      if (!b.bc[std::size_t(f)].solid()) continue;   // a sub-face's too (wall_k its range)
+      const flow::FaceBc& fb = b.bc[std::size_t(f)];
+      if (!fb.solid()) continue;   // a wall face, or a face with a wall sub-face
       const int d = f / 2, side = f % 2, a = (d + 1) % 3, c = (d + 2) % 3;
       Wall w;
       w.block = bi;
@@ -32,9 +33,7 @@ HoleCutter::HoleCutter(const std::vector<flow::Block>& blocks, const std::vector
         for (int ja = 0; ja < L.n(a); ++ja) {
           int idx[3];
           idx[d] = edge; idx[a] = ja; idx[c] = jc;
-          if (d != 2 && std::size_t(bi) < wall_k.size() && wall_k[std::size_t(bi)][1] >= wall_k[std::size_t(bi)][0] &&
-              (idx[2] < wall_k[std::size_t(bi)][0] || idx[2] > wall_k[std::size_t(bi)][1]))
-            continue;
+          if (!fb.row(idx)->solid) continue;
           long o = L.at(idx[0], idx[1], idx[2]);
           P3 x = node(b.xb, o), y = node(b.xb, o + in * L.stride(d)), nrm;
           double s = 0;

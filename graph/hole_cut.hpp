@@ -19,10 +19,10 @@ using OversetFaces = std::array<bool, 6>;
 class HoleCutter {
  public:
   using P3 = std::array<double, 3>;
-  // wall_k: per block, the k range [k0, k1] of the wall on a j or i wall face (wing grids:
-  // past root and tip the j = 0 face is a sheet, not wall; meshgen::WallFace); empty or
-  // k1 < k0: the whole face. margin: holes reach this far out of a wall (block-frame distance).
-  HoleCutter(const std::vector<flow::Block>& blocks, const std::vector<std::array<int, 2>>& wall_k, double margin);
+  // The walls are the solid nodes of each face (a wall face, or a wing's planform: the wall
+  // sub-face of its sheet, flow::FaceBc::part). margin: holes reach this far out of a wall
+  // (block-frame distance).
+  HoleCutter(const std::vector<flow::Block>& blocks, double margin);
   // Sets iblank to field or hole on every block at the blocks' current positions.
   void cut(std::vector<flow::Block>& blocks) const;
 

@@ -14,7 +14,7 @@ MultiBlockSolver::MultiBlockSolver(MultiBlockSetup s)
     : DualTimeSolver(s.prm), b_(std::move(s.blocks)), motion_(std::move(s.motion)), far_(s.far), threads_(std::max(1, s.threads)),
       arena_(std::make_unique<tbb::task_arena>(threads_)) {
   motion_.resize(b_.size());
-  conn_ = std::make_unique<Connectivity>(b_, s.faces, s.overset, s.wall_k);
+  conn_ = std::make_unique<Connectivity>(b_, s.faces, s.overset);
   norms_.resize(b_.size());
   std::vector<std::pair<int, int>> links;
   for (auto& l : conn_->links()) links.emplace_back(l.donor, l.receiver);

@@ -27,7 +27,6 @@ struct MultiBlockSetup {
   std::vector<flow::Block> blocks;
   std::vector<MotionLaw> motion;        // per block; empty function: at rest
   std::vector<OversetFaces> faces;      // per block: overset faces (outer fringe layers)
-  std::vector<std::array<int, 2>> wall_k;   // per block: k range of the wall (Connectivity)
   OversetOptions overset;
   flow::FlowParams prm;
   flow::FarState far;
