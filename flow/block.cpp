@@ -1,6 +1,7 @@
 #include "flow/block.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -213,7 +214,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
   // trailing edges) are branch points of the map: r along the fold direction vanishes there, so
   // 1/J = 0 (to round-off) by topology. Their S^l stay as computed, so the metric identity holds
   // at their neighbours; the slit row sets their values (docs/numerics.md, "Slit").
-  std::vector<long> degenerate;   // offsets in the flow layout, filled below
+  std::vector<std::array<int, 3>> degenerate;   // (i, j, k), filled below
   auto slit_end = [&](int i, int j, int k) {
     const int idx[3] = {i, j, k};
     for (int f = 0; f < 6; ++f)
@@ -229,7 +230,7 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
         double& v = M.vol[std::size_t(mb.at(i, j, k))];
         if (!(v > 0) && std::fabs(v) <= vol_zero && slit_end(i, j, k)) {
           v = 0.0;
-          degenerate.push_back(b.L.at(i, j, k));
+          degenerate.push_back({i, j, k});
           continue;
         }
         if (!(v > 0) && on_axis(i, j, k) < 0) {
@@ -338,7 +339,12 @@ Block make_block(const kernels::GridPoints& gp, const std::array<FaceBc, 6>& bc,
         if (!fb.row(idx)->solved) fix(L.at(idx[0], idx[1], idx[2]));
       }
   }
-  for (long o : degenerate) fix(o);
+  for (const auto& e : degenerate) {
+    const long o = L.at(e[0], e[1], e[2]);
+    fix(o);
+    if (e[0] >= b.lo[0] && e[0] + 1 < n[0] && e[1] >= b.lo[1] && e[1] < b.hi[1] && e[2] >= b.lo[2] && e[2] < b.hi[2])
+      b.sheet_ends.push_back(o);
+  }
   bool closed = false, open = false;
   for (auto& f : bc)
     for (Bc r : {f.type, f.part})

@@ -80,6 +80,9 @@ struct Block {
   // Nodes inside the solved box [lo, hi) that a boundary row sets (a sub-face whose row is not
   // solved, a slit's degenerate edge nodes): 1 there. Empty: none.
   std::vector<signed char> fixed;
+  // The solved nodes among them whose 1/J is 0: a slit's ends (branch points of the map), where
+  // the implicit operator borrows its neighbour's metrics (flow/lusgs.cpp). Set by make_block.
+  std::vector<long> sheet_ends;
   // Solved: a field node (overset) that no boundary row sets.
   bool solved_node(long o) const {
     return (iblank.empty() || iblank[std::size_t(o)] == 1) && (fixed.empty() || fixed[std::size_t(o)] == 0);

@@ -218,22 +218,16 @@ void lusgs_update(Block& b, const FlowParams& prm, const TimeTerm& tt) {
   const int nch = std::max(1, std::min(prm.chunks, b.hi[split] - b.lo[split]));
   const std::size_t n = std::size_t(b.hi[0] - b.lo[0]);
 
-  // A slit's ends (1/J = 0, S = 0: Block::fixed, docs/numerics.md "Slit") sit in the lines, but
-  // the |A| of a zero metric is 0/0. Their Δq is zeroed after each line, so only the left-hand
-  // side sees them: it takes the metrics of the next node along i for the sweeps.
-  std::vector<std::array<double, 12>> ends_saved;
-  std::vector<long> ends;
-  if (!b.fixed.empty())
-    for (int k = b.lo[2]; k < b.hi[2]; ++k)
-      for (int j = b.lo[1]; j < b.hi[1]; ++j)
-        for (int i = b.lo[0]; i + 1 < L.ni; ++i) {
-          const long o = L.at(i, j, k);
-          if (b.fixed[std::size_t(o)] == 0 || b.geo[1][o] != 0.0) continue;
-          ends.push_back(o);
-          std::array<double, 12> sv;
-          for (int c = 0; c < 12; ++c) { sv[std::size_t(c)] = b.S[c][o]; b.S[c][o] = b.S[c][o + 1]; }
-          ends_saved.push_back(sv);
-        }
+  // A slit's ends (1/J = 0, S = 0: Block::sheet_ends, docs/numerics.md "Slit") sit in the lines,
+  // but the |A| of a zero metric is 0/0. Their Δq is zeroed after each line, so only the
+  // left-hand side sees them: it takes the metrics of the next node along i for the sweeps.
+  const std::vector<long>& ends = b.sheet_ends;
+  std::vector<std::array<double, 12>> ends_saved(ends.size());
+  for (std::size_t e = 0; e < ends.size(); ++e)
+    for (int c = 0; c < 12; ++c) {
+      ends_saved[e][std::size_t(c)] = b.S[c][ends[e]];
+      b.S[c][ends[e]] = b.S[c][ends[e] + 1];
+    }
   // The split of the Jacobians is chosen once; the sweep is the same for both.
   if (prm.implicit == Implicit::block_lusgs)
     sweep_chunks(b, prm, BlockSplit(b, prm, tt), split, nch);
