@@ -248,11 +248,10 @@ constexpr BcKind table[] = {
 std::span<const BcKind> bc_kinds() { return table; }
 
 Bc bc_kind(std::string_view name) {
-  std::string names;
-  for (const BcKind& k : table) {
+  for (const BcKind& k : table)
     if (name == k.name) return &k;
-    names += std::string(names.empty() ? "" : ", ") + k.name;
-  }
+  std::string names;
+  for (const BcKind& k : table) names += std::string(names.empty() ? "" : ", ") + k.name;
   throw std::invalid_argument("no boundary condition \"" + std::string(name) + "\" (known: " + names + ")");
 }
 
