@@ -10,16 +10,14 @@ WallLoads::WallLoads(System& s, const LoadsReference& ref) : s_(s), ref_(ref) {
   const auto blocks = s.blocks();
   for (int b = 0; b < int(blocks.size()); ++b)
     for (const auto& f : blocks[std::size_t(b)].bc)
-      if (f.type->solid) { walls_.push_back(b); break; }
+      if (f.solid()) { walls_.push_back(b); break; }
   for (int b : walls_) names_.push_back(blocks[std::size_t(b)].name);
   names_.push_back("total");
   mean_.assign(names_.size(), std::array<double, 6>{});
 }
 
-// Each name's force and moment, in the order cf then cm, divided by `scale`·(½ S, ½ S c)
-// (scale = dt: the step's contribution to a time integral, dt·F/(½ S), as the sums hold it).
-std::vector<std::array<double, 6>> WallLoads::now(double scale) const {
-  const double qa = 0.5 * ref_.area, qm = 0.5 * ref_.area * ref_.length;
+// Each wall block's loads, then their total.
+std::vector<flow::Loads> WallLoads::loads() const {
   std::vector<flow::Loads> l;
   flow::Loads tot;
   for (int b : walls_) {
@@ -27,6 +25,13 @@ std::vector<std::array<double, 6>> WallLoads::now(double scale) const {
     tot.add(l.back());
   }
   l.push_back(tot);
+  return l;
+}
+
+// Each name's force and moment, in the order cf then cm, divided by `scale`·(½ S, ½ S c)
+// (scale = dt: the step's contribution to a time integral, dt·F/(½ S), as the sums hold it).
+std::vector<std::array<double, 6>> WallLoads::coeffs(const std::vector<flow::Loads>& l, double scale) const {
+  const double qa = 0.5 * ref_.area, qm = 0.5 * ref_.area * ref_.length;
   std::vector<std::array<double, 6>> c(l.size());
   for (std::size_t n = 0; n < l.size(); ++n)
     for (int k = 0; k < 3; ++k) {
@@ -43,10 +48,11 @@ void WallLoads::columns(bool, std::vector<Column>& cols) const {
 }
 
 void WallLoads::row(const Tick& t, std::vector<double>& v) {
-  for (const auto& x : now(1.0)) v.insert(v.end(), x.begin(), x.end());
+  const auto l = loads();   // once per row: the history's values and the time mean's share
+  for (const auto& x : coeffs(l, 1.0)) v.insert(v.end(), x.begin(), x.end());
   if (t.steady || t.t < ref_.average_from) return;
   tmean_ += ref_.dt;
-  const auto c = now(ref_.dt);
+  const auto c = coeffs(l, ref_.dt);
   for (std::size_t m = 0; m < c.size(); ++m)
     for (std::size_t k = 0; k < 6; ++k) mean_[m][k] += c[m][k];
 }
@@ -63,7 +69,7 @@ void WallLoads::restore(const double* s) {
 }
 
 void WallLoads::finish(bool steady) {
-  if (steady) mean_ = now(1.0);
+  if (steady) mean_ = coeffs(loads(), 1.0);
   else if (tmean_ > 0)
     for (auto& m : mean_)
       for (auto& v : m) v /= tmean_;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/loads.hpp"
 #include "run/run_driver.hpp"
 
 namespace flapsim::run {
@@ -38,7 +39,8 @@ class WallLoads : public Observer {
   std::vector<std::string> names_;            // wall blocks, then "total"
   std::vector<std::array<double, 6>> mean_;   // cf, cm per name (integrals while running)
   double tmean_ = 0;
-  std::vector<std::array<double, 6>> now(double scale) const;
+  std::vector<flow::Loads> loads() const;
+  std::vector<std::array<double, 6>> coeffs(const std::vector<flow::Loads>& l, double scale) const;
 };
 
 // Recirculation behind each wall block's origin along the free-stream direction `u`: the
