@@ -58,6 +58,7 @@ class Driver {
   long unconverged_ = 0;     // steps whose pseudo-iterations stopped at the cap (this run)
   long pseudo_run_ = 0;      // pseudo-iterations of this run (timings)
   bool stopped_ = false;
+  long checkpointed_ = -1;   // the index the last checkpoint was written at
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
   Json& results() { return sum_["results"]; }
@@ -150,6 +151,7 @@ class Driver {
     for (auto& o : obs_) o->sums(m.sums);
     m.fields = fields_->series();
     write_checkpoint(ckdir_, spec_.checkpoint_name, s_.blocks(), m);
+    checkpointed_ = index_;
   }
 
   bool interrupted() { return stopped_ = stopped_ || interrupt_requested(); }
@@ -171,7 +173,7 @@ class Driver {
       return !interrupted();
     };
     if (pc.max_iterations > 0) last_ = s_.solve_steady(pc, on_iter, start_.res0);
-    checkpoint(index_, last_.res0 > 0 ? last_.res0 : start_.res0);
+    if (checkpointed_ != index_) checkpoint(index_, last_.res0 > 0 ? last_.res0 : start_.res0);
     status_ = stopped_ ? "interrupted" : last_.converged ? "converged" : "not converged";
   }
 
@@ -189,7 +191,7 @@ class Driver {
       if (due(spec_.checkpoint_every, index_)) checkpoint(0, 0);
       if (interrupted()) break;
     }
-    checkpoint(0, 0);
+    if (checkpointed_ != index_) checkpoint(0, 0);
     status_ = stopped_ ? "interrupted" : "completed";
   }
 
