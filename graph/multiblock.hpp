@@ -45,6 +45,7 @@ class MultiBlockSolver final : public flow::DualTimeSolver {
   std::vector<flow::Block>& blocks() { return b_; }
   const std::vector<flow::Block>& blocks() const { return b_; }
   Connectivity& connectivity() { return *conn_; }
+  const Connectivity& connectivity() const { return *conn_; }
   PseudoGraph& graph() { return *graph_; }
   const MultiBlockTiming& timing() const { return timing_; }
 

@@ -95,7 +95,7 @@ class MultiBlock : public SolverSystem<graph::MultiBlockSolver> {
     oc.setup.threads = threads;
     return std::move(oc.setup);
   }
-  const graph::Connectivity& conn() const { return const_cast<graph::MultiBlockSolver&>(s_).connectivity(); }
+  const graph::Connectivity& conn() const { return s_.connectivity(); }
 };
 
 // Receivers and orphans after each update; holes and connectivity timings in the results.
