@@ -49,17 +49,19 @@ kernels::GridPoints mirror_wing_grid(const kernels::GridPoints& g) {
   return out;
 }
 
-InsectBlocks insect_blocks(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im) {
+InsectBlocks insect_blocks(const meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im) {
   const flight::Insect& ins = im.insect();
   check_planform(m, ins);
   InsectBlocks out;
-  for (auto& b : sys.blocks) {
+  for (const auto& b : sys.blocks) {
     if (!b.wing) {   // the background
       out.wing.push_back(-1);
+      out.grid.push_back(b.grid);
       out.motion.push_back(im.background_law());
       continue;
     }
-    const std::string name = b.grid.name.substr(std::string("wing_").size());
+    const std::string prefix = "wing_";
+    const std::string name = b.grid.name.starts_with(prefix) ? b.grid.name.substr(prefix.size()) : b.grid.name;
     int iw = -1;
     for (std::size_t i = 0; i < ins.wings.size(); ++i)
       if (ins.wings[i].name == name) iw = int(i);
@@ -68,10 +70,7 @@ InsectBlocks insect_blocks(meshgen::GridSystem& sys, const meshgen::MeshCase& m,
       for (const auto& w : ins.wings) known += (known.empty() ? "" : ", ") + w.name;
       throw InputError(m.file, "mesh.wings", "the names of the insect's wings (" + known + ", " + ins.file + ")", "'" + name + "'");
     }
-    if (ins.wings[std::size_t(iw)].left) {
-      b.grid = mirror_wing_grid(b.grid);
-      b.wing->grid = b.grid;
-    }
+    out.grid.push_back(ins.wings[std::size_t(iw)].left ? mirror_wing_grid(b.grid) : b.grid);
     out.wing.push_back(iw);
     out.motion.push_back(im.wing_law(std::size_t(iw)));
   }
@@ -88,12 +87,12 @@ void place(kernels::GridPoints& g, const RigidMotion& m) {
 }
 
 void pose_grid_system(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im, double t) {
-  const InsectBlocks ib = insect_blocks(sys, m, im);
+  InsectBlocks ib = insect_blocks(sys, m, im);
   for (std::size_t b = 0; b < sys.blocks.size(); ++b) {
     meshgen::Block& blk = sys.blocks[b];
     const RigidMotion mo = ib.motion[b](t);
-    place(blk.grid, mo);
-    if (blk.wing) blk.wing->grid = blk.grid;
+    place(ib.grid[b], mo);
+    blk.grid = std::move(ib.grid[b]);
     if (blk.axes)   // the background only translates: its axes shift with it
       for (int d = 0; d < 3; ++d)
         for (double& v : (*blk.axes)[std::size_t(d)]) v += mo.X0[std::size_t(d)];

@@ -25,18 +25,21 @@ std::optional<InsectMotion> read_insect_motion(const Case& c);
 void check_planform(const meshgen::MeshCase& m, const flight::Insect& ins);
 
 // The left wing's grid in its own frame: y_w → −y_w with i reversed (i' = ni − 1 − i), so the
-// grid is right-handed again, i still runs from the trailing edge over the dorsal side first,
-// and node (i, j, k) in the left wing frame P C P is the mirror image of the right wing's node.
+// grid is right-handed again, i runs from the trailing edge over the ventral side first
+// (docs/coupling.md, "The left wing"), and node (i, j, k) in the left wing frame P C P is the
+// mirror image of the right wing's node.
 kernels::GridPoints mirror_wing_grid(const kernels::GridPoints& g);
 
 struct InsectBlocks {
-  std::vector<int> wing;                  // per block: the insect wing it carries, -1 background
-  std::vector<graph::MotionLaw> motion;   // per block
+  std::vector<int> wing;                    // per block: the insect wing it carries, -1 background
+  std::vector<kernels::GridPoints> grid;    // per block, in its own frame (left wings mirrored)
+  std::vector<graph::MotionLaw> motion;     // per block
 };
 // Matches the wing blocks of an insect grid system to the insect's wings by name (block
 // wing_<name> carries wing <name>; InputError naming mesh.wings otherwise), checks the
-// planform, mirrors the left wings' grids (mirror_wing_grid) and gives each block its motion.
-InsectBlocks insect_blocks(meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im);
+// planform, and gives each block its grid (the left wings' mirrored, mirror_wing_grid) and its
+// motion. The grid system itself is left as meshgen built it.
+InsectBlocks insect_blocks(const meshgen::GridSystem& sys, const meshgen::MeshCase& m, const InsectMotion& im);
 
 // Moves the points of g by m: x = X0 + R x̂.
 void place(kernels::GridPoints& g, const RigidMotion& m);

@@ -87,13 +87,14 @@ TEST(InsectMotion, WingGridNodesAtTheKinematicsPose) {
     const int b = block_of(h, name);
     ASSERT_GE(b, 0) << name;
     const auto& blk = h.sys.blocks[std::size_t(b)];
+    const auto& grid = h.ib.grid[std::size_t(b)];   // in the wing frame (the left one mirrored)
     const flight::Wing& w = ins.wings[std::size_t(h.ib.wing[std::size_t(b)])];
-    const int ile = (blk.grid.ni - 1) / 2;
+    const int ile = (grid.ni - 1) / 2;
     for (int k : {blk.wing->k_root, blk.wing->k_tip}) {
       const double x = blk.wing->x_stations[std::size_t(k)], zle = h.m.planform.z_le(x);
       for (double f : {0.0, 0.1, 0.25, 0.45, 0.7}) {
         const double t = f * ins.T;
-        const Array3 p1 = h.ib.motion[std::size_t(b)](t).apply(blk.grid.at(ile, 0, k));
+        const Array3 p1 = h.ib.motion[std::size_t(b)](t).apply(grid.at(ile, 0, k));
         const Array3 p2 = flight::wing_frames(ins, t, hover)[std::size_t(h.ib.wing[std::size_t(b)])].apply({x, 0, zle});
         const Array3 p3 = from_angles(w, t, x, zle);
         EXPECT_LT(dist(p1, p2), 1e-12) << name << " k " << k << " t/T " << f;
@@ -212,8 +213,8 @@ TEST(InsectMotion, LeftWingIsTheMirrorImageOfTheRight) {
   const int br = block_of(h, "right"), bl = block_of(h, "left");
   ASSERT_GE(br, 0);
   ASSERT_GE(bl, 0);
-  const auto& gr = h.sys.blocks[std::size_t(br)].grid;
-  const auto& gl = h.sys.blocks[std::size_t(bl)].grid;
+  const auto& gr = h.ib.grid[std::size_t(br)];
+  const auto& gl = h.ib.grid[std::size_t(bl)];
   EXPECT_GT(meshgen::measure(gl, h.sys.blocks[std::size_t(bl)].wall).min_jacobian, 0.0);
   for (double f : {0.0, 0.1, 0.3, 0.5, 0.8}) {
     const double t = f * h.im.insect().T;
@@ -254,12 +255,14 @@ TEST(InsectMotion, MismatchedGridsAreBadInput) {
   m.wing.smooth = false;
   const InsectMotion im = *read_insect_motion(c);
   meshgen::GridSystem sys = meshgen::build_grid_system(m);
-  sys.blocks[0].grid.name = "wing_hind";
-  try {
-    insect_blocks(sys, m, im);
-    ADD_FAILURE() << "no error for wing_hind";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("mesh.wings"), std::string::npos) << e.what();
+  for (const char* bad : {"wing_hind", "w"}) {   // a wing the insect lacks; a name without the prefix
+    sys.blocks[0].grid.name = bad;
+    try {
+      insect_blocks(sys, m, im);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("mesh.wings"), std::string::npos) << e.what();
+    }
   }
   meshgen::BetaPlanformSpec longer = meshgen::builtin_planform("hawkmoth");
   longer.R *= 1.02;
