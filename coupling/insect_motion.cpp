@@ -10,22 +10,15 @@ BodyMotion BodyMotion::tethered(const flight::Vec3& x, const flight::Quat& q) {
 }
 
 RigidMotion InsectMotion::body(double t) const {
-  if (!body_.rates) return flight::body_frame(body_.state(t));
-  const flight::Accel a = body_.rates(t);
-  return flight::body_frame(body_.state(t), &a);
+  const BodyMotion& bm = st_->body;
+  if (!bm.rates) return flight::body_frame(bm.state(t));
+  const flight::Accel a = bm.rates(t);
+  return flight::body_frame(bm.state(t), &a);
 }
 
 RigidMotion InsectMotion::wing(std::size_t i, double t) const {
   // compose(body → earth, wing → body), the wing → body part from the kinematics' analytic rates.
-  const flight::BodyState s = body_.state(t);
-  std::vector<RigidMotion> w;
-  if (body_.rates) {
-    const flight::Accel a = body_.rates(t);
-    w = flight::wing_frames(ins_, t, s, &a);
-  } else {
-    w = flight::wing_frames(ins_, t, s);
-  }
-  return w.at(i);
+  return flight::wing_frame(st_->ins.wings.at(i), t, body(t));
 }
 
 RigidMotion InsectMotion::background(double t) const {

@@ -6,6 +6,7 @@
 // wing frame's: x = X0 + R x̂ with R = C_Eb C_bw, X0 = x_O + C_Eb h (h the hinge), and the
 // velocities and rates from the kinematics' analytic angular rates (flight::wing_frames).
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "common/rigid.hpp"
@@ -26,10 +27,13 @@ struct BodyMotion {
                              const flight::Quat& q = flight::Quat::Identity());
 };
 
+// Cheap to copy: the insect and the body motion are shared by every copy (and by the motion
+// laws, one per block).
 class InsectMotion {
  public:
-  InsectMotion(flight::Insect insect, BodyMotion body) : ins_(std::move(insect)), body_(std::move(body)) {}
-  const flight::Insect& insect() const { return ins_; }
+  InsectMotion(flight::Insect insect, BodyMotion body)
+      : st_(std::make_shared<const State>(State{std::move(insect), std::move(body)})) {}
+  const flight::Insect& insect() const { return st_->ins; }
   // The body frame → earth at t.
   RigidMotion body(double t) const;
   // Wing i (flight::Insect::wings order): its wing frame (and grid) → earth at t.
@@ -41,8 +45,11 @@ class InsectMotion {
   graph::MotionLaw background_law() const;
 
  private:
-  flight::Insect ins_;
-  BodyMotion body_;
+  struct State {
+    flight::Insect ins;
+    BodyMotion body;
+  };
+  std::shared_ptr<const State> st_;
 };
 
 }  // namespace flapsim::coupling

@@ -129,18 +129,20 @@ RigidMotion body_frame(const BodyState& s, const Accel* rates) {
   return m;
 }
 
+RigidMotion wing_frame(const Wing& w, double t, const RigidMotion& body) {
+  const WingPose p = w.pose(t);
+  RigidMotion rel;   // wing -> body: fixed root, prescribed rotation (body axes)
+  rel.R = to_array(p.C);
+  rel.X0 = to_array(w.hinge);
+  rel.omega = to_array(p.Omega);
+  rel.omega_dot = to_array(p.dOmega);
+  return compose(body, rel);
+}
+
 std::vector<RigidMotion> wing_frames(const Insect& ins, double t, const BodyState& s, const Accel* rates) {
   const RigidMotion body = body_frame(s, rates);
   std::vector<RigidMotion> out;
-  for (const auto& w : ins.wings) {
-    const WingPose p = w.pose(t);
-    RigidMotion rel;   // wing -> body: fixed root, prescribed rotation (body axes)
-    rel.R = to_array(p.C);
-    rel.X0 = to_array(w.hinge);
-    rel.omega = to_array(p.Omega);
-    rel.omega_dot = to_array(p.dOmega);
-    out.push_back(compose(body, rel));
-  }
+  for (const auto& w : ins.wings) out.push_back(wing_frame(w, t, body));
   return out;
 }
 

@@ -73,5 +73,7 @@ Mat3 inertia_about_O(const Insect& ins, double t);
 // prescribed motion relative to the body and the body's motion. Earth axes throughout.
 RigidMotion body_frame(const BodyState& s, const Accel* rates = nullptr);
 std::vector<RigidMotion> wing_frames(const Insect& ins, double t, const BodyState& s, const Accel* rates = nullptr);
+// One wing's frame at t, given the body frame's motion (body_frame).
+RigidMotion wing_frame(const Wing& w, double t, const RigidMotion& body);
 
 }  // namespace flapsim::flight
