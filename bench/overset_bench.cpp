@@ -188,7 +188,7 @@ void flapping_steps(benchmark::State& st, const PseudoControl& pc) {
     exch += e; overlap += ov; iter_wall += end;
     ++samples;
   }
-  const MultiBlockTiming& t = s->timing();
+  const MultiBlockTiming t = s->timing();
   const double steps = double(t.step_count - t0.step_count);
   const double step_s = (t.steps - t0.steps) / steps, conn_s = (t.connectivity - t0.connectivity) / steps;
   const double iter_s = (t.pseudo - t0.pseudo) / double(t.iterations - t0.iterations);

@@ -1,5 +1,6 @@
 #include "flow/dualtime.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -82,6 +83,7 @@ PseudoReport DualTimeSolver::solve_steady(const PseudoControl& pc, const PseudoC
 }
 
 PseudoReport DualTimeSolver::step(double dt, const PseudoControl& pc) {
+  const auto t0 = std::chrono::steady_clock::now();
   for (Block& b : system_blocks()) {
     b.qnm1 = b.qn;
     b.qn = b.q;
@@ -92,6 +94,8 @@ PseudoReport DualTimeSolver::step(double dt, const PseudoControl& pc) {
   PseudoReport r = converge(tt, pc, {}, "step " + std::to_string(n_ + 1), 0.0);
   dt_prev_ = dt;
   ++n_;
+  step_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++steps_taken_;
   return r;
 }
 

@@ -57,6 +57,9 @@ class DualTimeSolver {
   PseudoReport solve_steady(const PseudoControl& pc, const PseudoCallback& on_iter = {}, double res0 = 0.0);
   // One physical step of size dt (BDF1 for the first step, BDF2 after).
   PseudoReport step(double dt, const PseudoControl& pc);
+  // Wall-clock seconds spent in step() and the number of steps taken by this object.
+  double step_seconds() const { return step_seconds_; }
+  long steps_taken() const { return steps_taken_; }
 
   // Throws RunError naming block, cell and variable of the first non-finite value (blocks in
   // system order, nodes the block solves before overset receivers and holes, which only copy
@@ -80,6 +83,8 @@ class DualTimeSolver {
   long n_ = 0;                       // time level of q
 
  private:
+  double step_seconds_ = 0.0;
+  long steps_taken_ = 0;
   PseudoReport converge(const TimeTerm& tt, const PseudoControl& pc, const PseudoCallback& on_iter,
                         const std::string& where, double res0);
 };

@@ -80,12 +80,11 @@ void MultiBlockSolver::advance_to(double t) {
   exchange_all();
 }
 
-flow::PseudoReport MultiBlockSolver::step(double dt, const flow::PseudoControl& pc) {
-  auto t0 = std::chrono::steady_clock::now();
-  flow::PseudoReport r = DualTimeSolver::step(dt, pc);
-  timing_.steps += seconds_since(t0);
-  ++timing_.step_count;
-  return r;
+MultiBlockTiming MultiBlockSolver::timing() const {
+  MultiBlockTiming t = timing_;
+  t.steps = step_seconds();
+  t.step_count = steps_taken();
+  return t;
 }
 
 }  // namespace flapsim::graph

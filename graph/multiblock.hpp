@@ -47,7 +47,8 @@ class MultiBlockSolver final : public flow::DualTimeSolver {
   Connectivity& connectivity() { return *conn_; }
   const Connectivity& connectivity() const { return *conn_; }
   PseudoGraph& graph() { return *graph_; }
-  const MultiBlockTiming& timing() const { return timing_; }
+  // Accumulated timings (the steps' from the dual-time core).
+  MultiBlockTiming timing() const;
 
   // q and both time levels from f(x, y, z) on every block, then the exchange and the BCs.
   void set_field(const std::function<std::array<double, 4>(double, double, double)>& f);
@@ -56,8 +57,6 @@ class MultiBlockSolver final : public flow::DualTimeSolver {
 
   // One replay of the flow graph; norms summed over blocks in block order (field nodes only).
   kernels::ResNorms pseudo_iteration(const flow::TimeTerm& tt) override;
-  // One physical step (the core's), timed.
-  flow::PseudoReport step(double dt, const flow::PseudoControl& pc);
   // Moves the blocks to time t and rebuilds the connectivity (start, restart).
   void place(double t);
   // Restart at time level n, time t: moves the blocks to t and rebuilds the connectivity (the

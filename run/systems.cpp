@@ -88,7 +88,7 @@ class MultiBlock : public SolverSystem<graph::MultiBlockSolver> {
     for (const flow::Block& b : s_.blocks()) in["blocks"][b.name]["dims"] = Json::array(std::vector<int>{b.L.ni, b.L.nj, b.L.nk});
   }
   const graph::ConnectivityStats& stats() const { return conn().stats(); }
-  const graph::MultiBlockTiming& timing() const { return s_.timing(); }
+  graph::MultiBlockTiming timing() const { return s_.timing(); }
 
  private:
   static graph::MultiBlockSetup take(OversetCase& oc, int threads) {
@@ -110,7 +110,7 @@ class ConnectivityReport : public Observer {
     res["receivers"] = s_.stats().receivers;
     res["orphans"] = s_.stats().orphans;
     res["holes"] = s_.stats().holes;
-    const auto& T = s_.timing();
+    const graph::MultiBlockTiming T = s_.timing();
     res["connectivity_s_per_update"] = T.updates > 0 ? T.connectivity / double(T.updates) : 0.0;
     res["pseudo_iteration_s"] = T.iterations > 0 ? T.pseudo / double(T.iterations) : 0.0;
   }
