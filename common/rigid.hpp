@@ -51,35 +51,12 @@ struct RigidMotion {
       if (V0[c] != 0 || A0[c] != 0 || omega[c] != 0 || omega_dot[c] != 0) return true;
     return false;
   }
-  // P relative to F: R' = Rᵀ, X0' = −Rᵀ X0, Ω' = −Rᵀ Ω, V0' = Rᵀ(Ω × X0 − V0),
-  // Ω̇' = −Rᵀ Ω̇, A0' = Rᵀ(Ω̇ × X0 + 2 Ω × V0 − Ω × (Ω × X0) − A0) (differentiating x̂ = Rᵀ(x − X0)
-  // with Ṙ = [Ω]× R).
-  RigidMotion inverse() const;
 };
 
 // outer: P → Q, inner: F → P; the result F → Q (x_Q = outer.apply(inner.apply(x̂))):
 //   R = Ro Ri, X0 = Xo + Ro Xi, Ω = Ωo + Ro Ωi, V0 = Vo + Ωo × r + Ro Vi (r = Ro Xi),
 //   A0 = Ao + Ω̇o × r + Ωo × (Ωo × r) + 2 Ωo × Ro Vi + Ro Ai, Ω̇ = Ω̇o + Ro Ω̇i + Ωo × Ro Ωi.
 RigidMotion compose(const RigidMotion& outer, const RigidMotion& inner);
-
-inline RigidMotion RigidMotion::inverse() const {
-  RigidMotion m;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) m.R[a][b] = R[b][a];
-  const Array3 x = rotate_back(X0), w = rotate_back(omega), wd = rotate_back(omega_dot);
-  const Array3 wx = cross(omega, X0), wv = cross(omega, V0), wdx = cross(omega_dot, X0), wwx = cross(omega, wx);
-  const Array3 v = rotate_back({wx[0] - V0[0], wx[1] - V0[1], wx[2] - V0[2]});
-  const Array3 acc = rotate_back({wdx[0] + 2 * wv[0] - wwx[0] - A0[0], wdx[1] + 2 * wv[1] - wwx[1] - A0[1],
-                                  wdx[2] + 2 * wv[2] - wwx[2] - A0[2]});
-  for (int c = 0; c < 3; ++c) {
-    m.X0[c] = -x[c];
-    m.omega[c] = -w[c];
-    m.omega_dot[c] = -wd[c];
-  }
-  m.V0 = v;
-  m.A0 = acc;
-  return m;
-}
 
 inline RigidMotion compose(const RigidMotion& outer, const RigidMotion& inner) {
   RigidMotion m;

@@ -24,14 +24,7 @@ inline Mat3 skew(const Vec3& a) {
   return s;
 }
 
-// common/rigid.hpp's plain arrays <-> Eigen (the flight layer computes in Eigen).
-inline Vec3 to_eigen(const Array3& a) { return {a[0], a[1], a[2]}; }
-inline Mat3 to_eigen(const Matrix33& m) {
-  Mat3 r;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) r(a, b) = m[std::size_t(a)][std::size_t(b)];
-  return r;
-}
+// Eigen -> common/rigid.hpp's plain arrays (the flight layer computes in Eigen).
 inline Array3 to_array(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Matrix33 to_array(const Mat3& m) {
   Matrix33 r;

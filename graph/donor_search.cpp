@@ -217,7 +217,7 @@ DonorSearch::WalkEnd DonorSearch::walk(const flow::Block& b, const P3& pb, int c
 Donor DonorSearch::find_in_bin(const flow::Block& b, int self, const P3& p) const {
   Donor best;
   if (cartesian_) return find(b, self, p, nullptr, false);
-  const P3 pb = to_block(b, p);
+  const P3 pb = b.motion.to_local(p);
   if (!inside_box(pb)) return best;
   scan_bin(b, self, bins_.bin_of(pb), pb, best);
   return best;
@@ -225,7 +225,7 @@ Donor DonorSearch::find_in_bin(const flow::Block& b, int self, const P3& p) cons
 
 Donor DonorSearch::find(const flow::Block& b, int self, const P3& p, const Donor* hint, bool fallback, const Donor* bound,
                         Donor* located) const {
-  const P3 pb = to_block(b, p);
+  const P3 pb = b.motion.to_local(p);
   if (cartesian_) return find_cartesian(b, self, pb, fallback);
   Donor best;
   const bool inside = inside_box(pb);

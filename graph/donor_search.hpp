@@ -50,8 +50,6 @@ class DonorSearch {
   // The reference search: Newton in every cell of the point's bin whose bounding box holds
   // it (find() gives the same donor; the walk only saves the inversions).
   Donor find_in_bin(const flow::Block& b, int self, const P3& p) const;
-  // Block-frame coordinates of an earth-frame point: x̂ = Rᵀ(x − X0).
-  static P3 to_block(const flow::Block& b, const P3& p) { return b.motion.to_local(p); }
 
  private:
   bool cartesian_ = false;

@@ -27,6 +27,5 @@ struct DonorList {
 // SIMD kernel; reads only the donor), scatter writes l.buf into the receivers' q.
 void gather(DonorList& l, const std::vector<flow::Block>& blocks);
 void scatter(const DonorList& l, std::vector<flow::Block>& blocks);
-inline void exchange(DonorList& l, std::vector<flow::Block>& blocks) { gather(l, blocks); scatter(l, blocks); }
 
 }  // namespace flapsim::graph

@@ -14,7 +14,7 @@ namespace {
 template <class Case>
 RunSpec spec_of(const Case& c, const std::string& kind) {
   RunSpec r;
-  r.case_name = r.checkpoint_name = c.name;
+  r.case_name = c.name;
   r.kind = kind;
   r.steady = c.steady;
   r.dt = c.dt;
@@ -32,7 +32,6 @@ int run_flow(const FlowCase& fc, const RunSetup& setup) {
   SystemAndObservers so = single_block_system(fc, setup.threads);
   so.observers.push_back(std::make_unique<WallTimeColumn>());
   RunSpec spec = spec_of(fc, "flow");
-  spec.checkpoint_name = so.system->blocks()[0].name;   // checkpoint/<block>.bin, as since the first format
   PseudoTally tally;
   return drive(*so.system, so.observers, tally, spec, setup);
 }

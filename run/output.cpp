@@ -56,7 +56,8 @@ std::vector<VtkField> flow_fields(const flow::Block& b) {
   return {p, vel, vort, Q};
 }
 
-void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s) {
+// probes/<name>.csv: x, y, z, p, u, v, w (points no block holds are skipped).
+static void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s) {
   CsvWriter w(path, {{"x", "c"}, {"y", "c"}, {"z", "c"}, {"p", "rho U^2"}, {"u", "U"}, {"v", "U"}, {"w", "U"}});
   for (const auto& p : s)
     if (p.found) w.row({p.x[0], p.x[1], p.x[2], p.q[0], p.q[1], p.q[2], p.q[3]});

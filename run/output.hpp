@@ -24,8 +24,6 @@ struct ProbeSample {
   double q[4];
   bool found;
 };
-// Writes probes/<name>.csv: x, y, z, p, u, v, w (points outside the block are skipped).
-void write_line_probe(const std::filesystem::path& path, const std::vector<ProbeSample>& s);
 
 // A line probe: `points` samples from `from` to `to` (earth frame, c).
 struct LineProbe {

@@ -90,7 +90,6 @@ OversetCase read_overset_case(Case& c) {
     m.velocity = mo.get("velocity", m.velocity);
     m.omega = mo.get("omega", m.omega);
     m.center = mo.get("center", m.center);
-    oc.motion.push_back(m);
     oc.setup.blocks.push_back(std::move(blk));
     oc.setup.faces.push_back(of);
     oc.setup.motion.push_back([m](double t) { return m.at(t); });

@@ -16,7 +16,6 @@ namespace flapsim::run {
 struct OversetCase {
   std::string name, file;
   graph::MultiBlockSetup setup;
-  std::vector<flow::PrescribedMotion> motion;   // per block (also in setup.motion)
   double p0 = 0;
   std::array<double, 3> u0{0, 0, 0};
   bool steady = true;

@@ -67,11 +67,11 @@ class Driver {
   void restore() {
     if (setup_.restart.empty()) return;
     const fs::path dir = checkpoint_dir_of(setup_.restart);
-    Checkpoint ck = read_checkpoint(dir, spec_.checkpoint_name, spec_.case_name, s_.blocks());
+    Checkpoint ck = read_checkpoint(dir, spec_.case_name, spec_.case_name, s_.blocks());
     std::size_t n = 0;
     for (auto& o : obs_) n += o->sum_count();
     if (ck.meta.sums.size() != n)
-      throw InputError((dir / (spec_.checkpoint_name + ".bin")).string(), "", std::to_string(n) + " running sums (this kind of run's)",
+      throw InputError((dir / (spec_.case_name + ".bin")).string(), "", std::to_string(n) + " running sums (this kind of run's)",
                        std::to_string(ck.meta.sums.size()) + " values");
     start_ = ck.meta;
     s_.restore(start_.step, start_.time, start_.dt_prev);
@@ -150,7 +150,7 @@ class Driver {
     m.res0 = res0;
     for (auto& o : obs_) o->sums(m.sums);
     m.fields = fields_->series();
-    write_checkpoint(ckdir_, spec_.checkpoint_name, s_.blocks(), m);
+    write_checkpoint(ckdir_, spec_.case_name, s_.blocks(), m);
     checkpointed_ = index_;
   }
 

@@ -75,7 +75,6 @@ using Observers = std::vector<std::unique_ptr<Observer>>;
 // The case-level settings the driver needs, whatever the kind of run.
 struct RunSpec {
   std::string case_name, kind;      // kind: summary.json "kind" ("flow", "overset")
-  std::string checkpoint_name;      // checkpoint/<name>.bin
   bool steady = true;
   double dt = 0.01;
   long steps = 0;

@@ -56,16 +56,3 @@ TEST(RigidMotion, PureRotationCompositionMatchesTheClosedForm) {
     expect_near(m.to_local(x), xh, tol, "back to the wing frame");
   }
 }
-
-// A general motion composed with its inverse, either way round, is the identity at rest.
-TEST(RigidMotion, InverseUndoesTheMotionAndItsRates) {
-  RigidMotion m = compose(rot_z(0.9, -1.1), rot_x(-0.4, 0.6));
-  m.X0 = {0.3, -1.2, 2.0};
-  m.V0 = {0.5, 0.1, -0.7};
-  m.A0 = {-0.2, 0.9, 0.4};
-  m.omega_dot = {0.3, -0.5, 0.8};
-  for (const RigidMotion& e : {compose(m, m.inverse()), compose(m.inverse(), m)}) {
-    for (int r = 0; r < 3; ++r) expect_near(e.R[std::size_t(r)], {r == 0 ? 1.0 : 0.0, r == 1 ? 1.0 : 0.0, r == 2 ? 1.0 : 0.0}, tol, "R");
-    for (const Array3* v : {&e.X0, &e.V0, &e.A0, &e.omega, &e.omega_dot}) expect_near(*v, {0, 0, 0}, 1e-12, "rate");
-  }
-}
