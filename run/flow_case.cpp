@@ -118,7 +118,22 @@ FlowControls read_flow_controls(const Section& root) {
   c.pc.tolerance = so.positive("tolerance", c.steady ? 1e-6 : 1e-3);
   c.pc.tol_div = so.positive("divergence", c.steady ? 1e-5 : 1e-3);
 
+  Section out = root.sub("output");
+  c.fields_every = out.get("fields_every", 0L);
+  c.checkpoint_every = out.get("checkpoint_every", c.steady ? 2000L : 50L);
+  if (c.fields_every < 0) out.fail("fields_every", "0 (end only) or a positive count", std::to_string(c.fields_every));
+  if (c.checkpoint_every < 0) out.fail("checkpoint_every", "0 (end only) or a positive count", std::to_string(c.checkpoint_every));
+  c.probes = read_probes(root);
   return c;
+}
+
+flow::PrescribedMotion read_motion(const Section& s) {
+  flow::PrescribedMotion m;
+  Section mo = s.sub("motion");
+  m.velocity = mo.get("velocity", m.velocity);
+  m.omega = mo.get("omega", m.omega);
+  m.center = mo.get("center", m.center);
+  return m;
 }
 
 FlowCase read_flow_case(Case& c) {
@@ -134,22 +149,10 @@ FlowCase read_flow_case(Case& c) {
   fc.grid = meshgen::box(bs, fc.name);
 
   Section bc = root.sub("bc");
-  const char* faces[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
-  for (int f = 0; f < 6; ++f) read_face(bc, faces[f], DefaultFace::single_block, fc.bc[std::size_t(f)]);
+  for (int f = 0; f < 6; ++f) read_face(bc, kFaceKeys[f], DefaultFace::single_block, fc.bc[std::size_t(f)]);
 
   static_cast<FlowControls&>(fc) = read_flow_controls(root);
-  Section mo = root.sub("motion");
-  fc.motion.velocity = mo.get("velocity", fc.motion.velocity);
-  fc.motion.omega = mo.get("omega", fc.motion.omega);
-  fc.motion.center = mo.get("center", fc.motion.center);
-
-  Section out = root.sub("output");
-  fc.fields_every = out.get("fields_every", 0L);
-  fc.checkpoint_every = out.get("checkpoint_every", fc.steady ? 2000L : 50L);
-  if (fc.fields_every < 0) out.fail("fields_every", "0 (end only) or a positive count", std::to_string(fc.fields_every));
-  if (fc.checkpoint_every < 0) out.fail("checkpoint_every", "0 (end only) or a positive count", std::to_string(fc.checkpoint_every));
-
-  fc.probes = read_probes(root);
+  fc.motion = read_motion(root);
   c.check_all_used();
   return fc;
 }

@@ -13,28 +13,35 @@
 
 namespace flapsim::run {
 
-// The keys every flow run reads, single- or multi-block: [flow], [initial], [freestream],
-// [time] mode/dt/steps and [solver].
-struct FlowControls {
-  flow::FlowParams prm;
-  flow::FarState far;
-  double p0 = 0;                        // initial state
-  std::array<double, 3> u0{0, 0, 0};
+// How a run marches and what it writes, whatever the kind of run (the run driver's settings):
+// [time] mode/dt/steps, [solver]'s pseudo-time controls, [output] and [[probe]].
+struct RunControls {
   bool steady = true;
   double dt = 0.01;
   long steps = 0;
   flow::PseudoControl pc;
+  long fields_every = 0;        // 0: fields at the end only
+  long checkpoint_every = 0;    // iterations (steady) or steps; 0: at the end only
+  std::vector<LineProbe> probes;
+};
+
+// The keys every flow run reads, single- or multi-block: the run controls and [flow],
+// [initial], [freestream], [solver]'s scheme keys.
+struct FlowControls : RunControls {
+  flow::FlowParams prm;
+  flow::FarState far;
+  double p0 = 0;                        // initial state
+  std::array<double, 3> u0{0, 0, 0};
 };
 FlowControls read_flow_controls(const Section& root);
+// [motion] (a block's prescribed translation and rotation) of the table `s`.
+flow::PrescribedMotion read_motion(const Section& s);
 
 struct FlowCase : FlowControls {
   std::string name, file;
   kernels::GridPoints grid;
   std::array<flow::FaceBc, 6> bc;
   flow::PrescribedMotion motion;
-  long fields_every = 0;        // 0: fields at the end only
-  long checkpoint_every = 0;    // iterations (steady) or steps; 0: at the end only
-  std::vector<LineProbe> probes;
 };
 
 // Shared case readers: 3 positive integers; the keys of a verification box (points, lo, hi,
@@ -65,6 +72,8 @@ struct FaceMarker {
   const char* name;
   const char* as;
 };
+// The keys of a [bc] table's six faces, in face order (flow::face_id).
+inline constexpr const char* kFaceKeys[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
 // One face of a [bc] table, the same names in every kind of case: a name of the BC table
 // (flow/bc.cpp) or {type = name, velocity = [u, v, w]} (a wall's slip velocity). Sets `f`,
 // returns the name read (a marker's own name); InputError naming the key and the names otherwise.

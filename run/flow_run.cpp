@@ -10,19 +10,11 @@ namespace flapsim::run {
 
 namespace {
 
-// FlowCase and OversetCase name these settings alike.
-template <class Case>
-RunSpec spec_of(const Case& c, const std::string& kind) {
+RunSpec spec_of(const RunControls& c, const std::string& name, const std::string& kind) {
   RunSpec r;
-  r.case_name = c.name;
+  static_cast<RunControls&>(r) = c;
+  r.case_name = name;
   r.kind = kind;
-  r.steady = c.steady;
-  r.dt = c.dt;
-  r.steps = c.steps;
-  r.pc = c.pc;
-  r.fields_every = c.fields_every;
-  r.checkpoint_every = c.checkpoint_every;
-  r.probes = c.probes;
   return r;
 }
 
@@ -31,7 +23,7 @@ RunSpec spec_of(const Case& c, const std::string& kind) {
 int run_flow(const FlowCase& fc, const RunSetup& setup) {
   SystemAndObservers so = single_block_system(fc, setup.threads);
   so.observers.push_back(std::make_unique<WallTimeColumn>());
-  RunSpec spec = spec_of(fc, "flow");
+  const RunSpec spec = spec_of(fc, fc.name, "flow");
   PseudoTally tally;
   return drive(*so.system, so.observers, tally, spec, setup);
 }
@@ -47,7 +39,7 @@ int run_overset(OversetCase oc, const RunSetup& setup) {
   so.observers.push_back(std::move(loads));   // checkpoint sums: the loads' integrals, then the tally
   so.observers.push_back(std::make_unique<CarriedTally>(tally));
   so.observers.push_back(std::make_unique<Recirculation>(s, walls, far_u));
-  return drive(s, so.observers, tally, spec_of(oc, "overset"), setup);
+  return drive(s, so.observers, tally, spec_of(oc, oc.name, "overset"), setup);
 }
 
 }  // namespace flapsim::run

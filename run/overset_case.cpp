@@ -11,12 +11,6 @@ namespace flapsim::run {
 
 bool is_overset_case(const Case& c) { return !c.root().array("block").empty(); }
 
-namespace {
-
-const char* face_names[6] = {"i_lo", "i_hi", "j_lo", "j_hi", "k_lo", "k_hi"};
-
-}  // namespace
-
 OversetCase read_overset_case(Case& c) {
   OversetCase oc;
   Section root = c.root();
@@ -34,7 +28,7 @@ OversetCase read_overset_case(Case& c) {
     auto read_bc = [&] {
       Section bt = b.sub("bc");
       for (int f = 0; f < 6; ++f)   // "overset": Dirichlet face whose outer node layers are receivers
-        of[std::size_t(f)] = read_face(bt, face_names[f], DefaultFace::overset, bc[std::size_t(f)], {{"overset", "dirichlet"}}) == "overset";
+        of[std::size_t(f)] = read_face(bt, kFaceKeys[f], DefaultFace::overset, bc[std::size_t(f)], {{"overset", "dirichlet"}}) == "overset";
     };
     if (type == "stretched") {   // uniform core, geometric stretching outside it, per axis
       const auto lo = b.get("lo", std::array<double, 3>{-20, -20, -20}), hi = b.get("hi", std::array<double, 3>{20, 20, 20});
@@ -85,11 +79,7 @@ OversetCase read_overset_case(Case& c) {
       of[3] = true;
     }
     blk.name = name;
-    flow::PrescribedMotion m;
-    Section mo = b.sub("motion");
-    m.velocity = mo.get("velocity", m.velocity);
-    m.omega = mo.get("omega", m.omega);
-    m.center = mo.get("center", m.center);
+    const flow::PrescribedMotion m = read_motion(b);
     oc.setup.blocks.push_back(std::move(blk));
     oc.setup.faces.push_back(of);
     oc.setup.motion.push_back([m](double t) { return m.at(t); });
@@ -102,25 +92,16 @@ OversetCase read_overset_case(Case& c) {
   if (oc.setup.overset.hole_margin < 0) ov.fail("hole_margin", "a distance >= 0", std::to_string(oc.setup.overset.hole_margin));
 
   const FlowControls ctl = read_flow_controls(root);
+  static_cast<RunControls&>(oc) = ctl;
   oc.setup.prm = ctl.prm;
   oc.setup.far = ctl.far;
   oc.p0 = ctl.p0;
   oc.u0 = ctl.u0;
-  oc.steady = ctl.steady;
-  oc.dt = ctl.dt;
-  oc.steps = ctl.steps;
-  oc.pc = ctl.pc;
   oc.average_from = root.sub("time").get("average_from", 0.0);
   Section lo = root.sub("loads");
   oc.ref_area = lo.positive("area", 1.0);
   oc.ref_length = lo.positive("length", 1.0);
   oc.ref_center = lo.get("center", oc.ref_center);
-  Section out = root.sub("output");
-  oc.fields_every = out.get("fields_every", 0L);
-  if (oc.fields_every < 0) out.fail("fields_every", "0 (end only) or a positive count", std::to_string(oc.fields_every));
-  oc.checkpoint_every = out.get("checkpoint_every", oc.steady ? 2000L : 50L);
-  if (oc.checkpoint_every < 0) out.fail("checkpoint_every", "0 (end only) or a positive count", std::to_string(oc.checkpoint_every));
-  oc.probes = read_probes(root);
   c.check_all_used();
   return oc;
 }

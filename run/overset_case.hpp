@@ -13,21 +13,16 @@
 
 namespace flapsim::run {
 
-struct OversetCase {
+// The run controls, the blocks and the flow parameters (in setup), the initial state, loads.
+// Probes are sampled at the end from the best donor cell of any block.
+struct OversetCase : RunControls {
   std::string name, file;
   graph::MultiBlockSetup setup;
   double p0 = 0;
   std::array<double, 3> u0{0, 0, 0};
-  bool steady = true;
-  double dt = 0.01;
-  long steps = 0;
-  flow::PseudoControl pc;
   double ref_area = 1, ref_length = 1;     // loads coefficients: F/(½ S), M/(½ S c) (ρ = U = 1)
   std::array<double, 3> ref_center{0, 0, 0};
-  long fields_every = 0;
-  long checkpoint_every = 0;                // iterations (steady) or steps; 0: at the end only
   double average_from = 0;                  // unsteady: time means of the loads over t >= this
-  std::vector<LineProbe> probes;            // sampled at the end from the best donor cell of any block
 };
 
 // A case with at least one [[block]] table.

@@ -73,14 +73,8 @@ class Observer {
 using Observers = std::vector<std::unique_ptr<Observer>>;
 
 // The case-level settings the driver needs, whatever the kind of run.
-struct RunSpec {
+struct RunSpec : RunControls {
   std::string case_name, kind;      // kind: summary.json "kind" ("flow", "overset")
-  bool steady = true;
-  double dt = 0.01;
-  long steps = 0;
-  flow::PseudoControl pc;
-  long fields_every = 0, checkpoint_every = 0;   // 0: at the end only
-  std::vector<LineProbe> probes;
 };
 
 // The pseudo-iterations of a run. `from`: the step they are counted from (0, or the restart's
