@@ -16,6 +16,7 @@
 #include "common/json.hpp"
 #include "common/progress.hpp"
 #include "run/flow_run.hpp"
+#include "tests/run/run_fixture.hpp"
 #include "run/output.hpp"
 
 using namespace flapsim;
@@ -54,11 +55,8 @@ max_iterations = 8
 checkpoint_every = 3
 )";
 
-fs::path out_dir(const std::string& name) {
-  fs::path p = fs::path(FLAPSIM_BINARY_DIR) / "test-out" / name;
-  fs::remove_all(p);
-  return p;
-}
+using tests::out_dir;
+using tests::same_bytes;
 
 run::FlowCase unsteady_case(int steps) {
   std::string text = kUnsteady;
@@ -67,10 +65,6 @@ run::FlowCase unsteady_case(int steps) {
   return run::read_flow_case(c);
 }
 
-bool same_bytes(const fs::path& a, const fs::path& b) {
-  std::string x = read_file(a), y = read_file(b);
-  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size()) == 0;
-}
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Overset case files (graph/overset_case.hpp): bad input names the file and the key; a small
+// Overset case files (run/overset_case.hpp): bad input names the file and the key; a small
 // run writes history.csv and summary.json with the loads of every wall block and the total.
 #include <unistd.h>
 
@@ -11,6 +11,7 @@
 #include "common/files.hpp"
 #include "common/json.hpp"
 #include "run/overset_case.hpp"
+#include "tests/run/run_fixture.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
@@ -18,44 +19,17 @@ using namespace flapsim::flow;
 using namespace flapsim::run;
 
 namespace {
-const char* base = R"(
-[case]
-name = "ov"
-[[block]]
-name = "background"
-type = "box"
-points = [25, 25, 3]
-lo = [-3.0, -3.0, 0.0]
-hi = [3.0, 3.0, 0.2]
-bc = { i_lo = "farfield", i_hi = "farfield", j_lo = "farfield", j_hi = "farfield", k_lo = "symmetry", k_hi = "symmetry" }
-[[block]]
-name = "cyl"
-type = "cylinder"
-points = [33, 13, 3]
-radius = 0.5
-outer_radius = 1.5
-z_hi = 0.2
-[overset]
-hole_margin = 0.05
-[flow]
-re = 20.0
-[freestream]
-velocity = [1.0, 0.0, 0.0]
-[initial]
-velocity = [1.0, 0.0, 0.0]
-[time]
+const std::string base = tests::cylinder_in_box("ov") + R"([time]
 mode = "unsteady"
 dt = 0.05
 steps = 2
 [solver]
 max_iterations = 5
-[loads]
-area = 0.2
 )";
 }  // namespace
 
 TEST(OversetCase, BadInputNamesTheKey) {
-  std::string bad = std::string(base) + "\n[[block]]\nname = \"x\"\ntype = \"cylinder\"\nradius = 1.0\nouter_radius = 0.5\n";
+  std::string bad = base + "\n[[block]]\nname = \"x\"\ntype = \"cylinder\"\nradius = 1.0\nouter_radius = 0.5\n";
   Case c = Case::from_string(bad, "bad.toml");
   try {
     read_overset_case(c);
@@ -65,14 +39,14 @@ TEST(OversetCase, BadInputNamesTheKey) {
     EXPECT_NE(m.find("outer_radius"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.toml"), std::string::npos) << m;
   }
-  Case u = Case::from_string(std::string(base) + "\n[overset.extra]\nunknown = 1\n", "bad.toml");
+  Case u = Case::from_string(base + "\n[overset.extra]\nunknown = 1\n", "bad.toml");
   EXPECT_THROW(read_overset_case(u), InputError);
 }
 
 // Hostile input (issue 12): a duplicate block name, too many fringe layers, oversized blocks.
 TEST(OversetCase, HostileInputNamesKeyAndLimit) {
   auto expect = [](const std::string& extra, const std::string& key, const std::string& says) {
-    Case c = Case::from_string(std::string(base) + extra, "hostile.toml");
+    Case c = Case::from_string(base + extra, "hostile.toml");
     try {
       read_overset_case(c);
       ADD_FAILURE() << "no error for " << key;
@@ -85,7 +59,7 @@ TEST(OversetCase, HostileInputNamesKeyAndLimit) {
   expect("\n[[block]]\nname = \"cyl\"\ntype = \"cylinder\"\n", "block[2].name", "\"cyl\"");
   expect("\n[[block]]\nname = \"s\"\ntype = \"sphere\"\npoints = [100000, 41, 41]\n", "block[2].points", "134217728");
   expect("\n[[block]]\nname = \"bg2\"\ntype = \"stretched\"\nspacing = 1e-7\n", "block[2].spacing", "134217728");
-  Case f = Case::from_string(std::string(base), "hostile.toml");
+  Case f = Case::from_string(base, "hostile.toml");
   toml::table set;
   set.insert("overset.fringe_layers", 100);
   Case g = f.with(set, "hostile.toml");
@@ -102,7 +76,7 @@ TEST(OversetCase, LineProbeCrossesBothBlocksAndSkipsTheBody) {
   // From the upstream background through the cylinder grid and the body to the wake: samples
   // inside the body (no block has a field donor there) are skipped; u in the probe CSV comes
   // from whichever block holds the point, and its extrema reach the summary.
-  Case c = Case::from_string(std::string(base) + "[[probe]]\nname = \"axis\"\nfrom = [-2.5, 0.0, 0.1]\nto = [2.5, 0.0, 0.1]\npoints = 51\n", "ov.toml");
+  Case c = Case::from_string(base + "[[probe]]\nname = \"axis\"\nfrom = [-2.5, 0.0, 0.1]\nto = [2.5, 0.0, 0.1]\npoints = 51\n", "ov.toml");
   OversetCase oc = read_overset_case(c);
   RunSetup rs;
   rs.out = std::filesystem::temp_directory_path() / ("flapsim_ov_probe_" + std::to_string(::getpid()));

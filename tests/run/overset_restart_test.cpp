@@ -18,6 +18,7 @@
 #include "run/flow_case.hpp"
 #include "run/output.hpp"
 #include "run/overset_case.hpp"
+#include "tests/run/run_fixture.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
@@ -32,78 +33,20 @@ namespace {
 // nodes by the split, so a restart that read the fields before rebuilding the connectivity
 // (whose re-entering-node interpolation then overwrote them) would differ; the background's
 // receivers get donors from the curvilinear grid by the warm-started Newton search.
-const char* kCase = R"(
-[case]
-name = "NAME"
-[[block]]
-name = "background"
-type = "box"
-points = [BGN, 25, 3]
-lo = [-3.0, -3.0, 0.0]
-hi = [3.0, 3.0, 0.2]
-bc = { i_lo = "farfield", i_hi = "farfield", j_lo = "farfield", j_hi = "farfield", k_lo = "symmetry", k_hi = "symmetry" }
-[[block]]
-name = "cyl"
-type = "cylinder"
-points = [33, 13, 3]
-radius = 0.5
-outer_radius = 1.5
-z_hi = 0.2
-motion = { velocity = [-3.0, 0.0, 0.0], omega = [0.0, 0.0, 0.8] }
-[overset]
-hole_margin = 0.05
-[flow]
-re = 20.0
-[freestream]
-velocity = [1.0, 0.0, 0.0]
-[initial]
-velocity = [1.0, 0.0, 0.0]
-[time]
-mode = "MODE"
-dt = 0.05
-steps = STEPS
-average_from = 0.1
-[solver]
-max_iterations = ITS
-tolerance = 1e-12
-[loads]
-area = 0.2
-[output]
-fields_every = 2
-)";
-
 OversetCase make_case(const std::string& mode, long steps_or_its, const std::string& name = "ov", int bgn = 25) {
-  std::string t = kCase;
-  auto put = [&](const std::string& key, const std::string& v) { t.replace(t.find(key), key.size(), v); };
-  put("NAME", name);
-  put("BGN", std::to_string(bgn));
-  put("MODE", mode);
-  put("STEPS", mode == "steady" ? "1" : std::to_string(steps_or_its));
-  put("ITS", mode == "steady" ? std::to_string(steps_or_its) : "5");
-  if (mode == "steady") t.replace(t.find("motion = "), t.find('\n', t.find("motion = ")) - t.find("motion = "), "");
-  Case c = Case::from_string(t, name + ".toml");
+  const bool steady = mode == "steady";
+  const std::string text = tests::cylinder_in_box(name, bgn, steady ? "" : "motion = { velocity = [-3.0, 0.0, 0.0], omega = [0.0, 0.0, 0.8] }\n") +
+                           "[time]\nmode = \"" + mode + "\"\ndt = 0.05\nsteps = " + (steady ? "1" : std::to_string(steps_or_its)) +
+                           "\naverage_from = 0.1\n[solver]\nmax_iterations = " + (steady ? std::to_string(steps_or_its) : "5") +
+                           "\ntolerance = 1e-12\n[output]\nfields_every = 2\n";
+  Case c = Case::from_string(text, name + ".toml");
   return read_overset_case(c);
 }
 
-RunSetup setup(const std::string& dir) {
-  RunSetup r;
-  r.out = fs::path(FLAPSIM_BINARY_DIR) / "test-out" / dir;
-  fs::remove_all(r.out);
-  r.threads = 2;
-  r.quiet = true;
-  return r;
-}
+RunSetup setup(const std::string& dir) { return tests::test_run(dir, 2); }
+using tests::restart_of;
 
-RunSetup restart_of(const RunSetup& a) {
-  RunSetup r = a;
-  r.restart = a.out.string();
-  return r;
-}
-
-void expect_same_file(const fs::path& a, const fs::path& b) {
-  const std::string x = read_file(a), y = read_file(b);
-  EXPECT_TRUE(x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size()) == 0) << a << " differs from " << b;
-}
+void expect_same_file(const fs::path& a, const fs::path& b) { EXPECT_TRUE(tests::same_bytes(a, b)) << a << " differs from " << b; }
 
 // Everything summary.json says about the solution (not the wall times or the restart echo).
 void expect_same_results(const RunSetup& a, const RunSetup& b) {
