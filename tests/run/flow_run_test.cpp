@@ -69,10 +69,7 @@ run::FlowCase unsteady_case(int steps) {
 }  // namespace
 
 TEST(FlowRun, RestartContinuesBitForBit) {
-  run::RunSetup a;
-  a.out = out_dir("restart-continuous");
-  a.threads = 2;
-  a.quiet = true;
+  run::RunSetup a = tests::test_run("restart-continuous", 2);
   ASSERT_EQ(run::run_flow(unsteady_case(8), a), 0);
 
   run::RunSetup b = a;
@@ -99,10 +96,7 @@ TEST(FlowRun, SteadyRestartContinuesBitForBit) {
                                "steady.toml");
     return run::read_flow_case(c);
   };
-  run::RunSetup a;
-  a.out = out_dir("steady-continuous");
-  a.threads = 2;
-  a.quiet = true;
+  run::RunSetup a = tests::test_run("steady-continuous", 2);
   EXPECT_EQ(run::run_flow(steady(300), a), 1);   // not converged at the cap: exit 1
   run::RunSetup b = a;
   b.out = out_dir("steady-split");
@@ -117,10 +111,7 @@ TEST(FlowRun, RestartsFromACheckpointOfTheFirstFormat) {
   // Checkpoints written before multi-block runs (magic FLAPCKP1: dims, step, time, dt_prev,
   // iterations, res0, q and qn) stay readable: one rewritten in that layout from a step-5
   // checkpoint continues to the continuous run's step 8 bit for bit.
-  run::RunSetup a;
-  a.out = out_dir("format1-continuous");
-  a.threads = 1;
-  a.quiet = true;
+  run::RunSetup a = tests::test_run("format1-continuous", 1);
   ASSERT_EQ(run::run_flow(unsteady_case(8), a), 0);
   run::RunSetup b = a;
   b.out = out_dir("format1-split");
@@ -142,10 +133,7 @@ TEST(FlowRun, RestartsFromACheckpointOfTheFirstFormat) {
 }
 
 TEST(FlowRun, ResultsIndependentOfThreadCount) {
-  run::RunSetup a;
-  a.out = out_dir("threads-1");
-  a.threads = 1;
-  a.quiet = true;
+  run::RunSetup a = tests::test_run("threads-1", 1);
   run::RunSetup b = a;
   b.out = out_dir("threads-2");
   b.threads = 2;
@@ -158,10 +146,7 @@ TEST(FlowRun, InterruptOrTerminateWritesCheckpointAndStops) {
   // Ctrl-C (SIGINT) and a batch scheduler's SIGTERM both end the run with a checkpoint.
   for (int sig : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
-    run::RunSetup a;
-    a.out = out_dir(sig == SIGINT ? "interrupt" : "terminate");
-    a.threads = 1;
-    a.quiet = true;
+    run::RunSetup a = tests::test_run(sig == SIGINT ? "interrupt" : "terminate", 1);
     install_interrupt_handler();
     std::raise(sig);   // as if the signal came during the first step
     const int code = run::run_flow(unsteady_case(20), a);
@@ -181,10 +166,7 @@ TEST(FlowRun, DivergenceNamesBlockCellVariableAndKeepsCheckpoint) {
   run::FlowCase fc = unsteady_case(200);
   fc.prm.re = -20.0;
   fc.checkpoint_every = 1;
-  run::RunSetup a;
-  a.out = out_dir("diverge");
-  a.threads = 1;
-  a.quiet = true;
+  run::RunSetup a = tests::test_run("diverge", 1);
   try {
     run::run_flow(fc, a);
     FAIL() << "an anti-diffusive run did not diverge";
