@@ -119,8 +119,8 @@ TEST(OversetCase, RunWritesHistoryAndLoadsPerWallBlockAndTotal) {
   ASSERT_TRUE(j.find("loads"));
   for (const char* b : {"cyl", "total"}) {
     ASSERT_TRUE(j["loads"].find(b)) << b;
-    EXPECT_EQ(j["loads"][b]["cf"].items().size(), 3u);
-    EXPECT_EQ(j["loads"][b]["cm"].items().size(), 3u);
+    ASSERT_EQ(j["loads"][b]["cf"].items().size(), 3u);
+    ASSERT_EQ(j["loads"][b]["cm"].items().size(), 3u);
   }
   EXPECT_GT(j["loads"]["total"]["cf"].items()[0].number(), 0.0);   // drag in the flow direction
   std::ifstream h(rs.out / "history.csv");
