@@ -135,8 +135,8 @@ TEST(QuasiSteady, FourWingsSuperposeAndMirrorPairsCancelLaterally) {
     std::erase_if(one.wings, [&](const Wing& w) { return w.name.rfind(pair, 0) != 0; });
     ASSERT_EQ(one.wings.size(), 2u) << pair;
     QuasiSteady q1(one, {});
-    pairs += q1.evaluate(t, x).total();
     const Loads l1 = q1.evaluate(t, x);
+    pairs += l1.total();
     const Load& r = one.wings[0].left ? l1.wings[1] : l1.wings[0];
     const Load& l = one.wings[0].left ? l1.wings[0] : l1.wings[1];
     const double f = r.F.norm();

@@ -77,6 +77,7 @@ static void check_linear_vs_nonlinear(const std::string& name, bool smooth_map) 
   EXPECT_LT(st.D(2, 2), 0) << "Z_w";
   EXPECT_LT(st.D(1, 1), 0) << "Y_v";
   EXPECT_GT(st.D(4, 0), 0) << "M_u (stroke plane above the CM)";
+  if (!smooth_map) return;   // nothing to assert about the order (above): no disturbances flown
   const State8 x_orbit0 = state8(tr.orbit.x.front());
   const Eigen::Matrix<double, 8, 8> M = tr.monodromy;
   for (const std::string type : {"headon", "lateral"}) {
@@ -98,7 +99,7 @@ static void check_linear_vs_nonlinear(const std::string& name, bool smooth_map) 
     const double order = std::log2(e1 / e2);
     std::printf("%s %s: linear-prediction error %.3e (a = 0.004), %.3e (a = 0.002), order %.3f\n", name.c_str(),
                 type.c_str(), e1, e2, order);
-    if (smooth_map) EXPECT_NEAR(order, 2.0, 0.1) << name << " " << type;
+    EXPECT_NEAR(order, 2.0, 0.1) << name << " " << type;
   }
 }
 
