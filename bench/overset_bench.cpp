@@ -130,11 +130,11 @@ long donor_differences(MultiBlockSolver& s) {
       for (int d = 0; d < int(blocks.size()); ++d) {
         if (d == bi) continue;
         Donor c = ref[std::size_t(d)].find_in_bin(blocks[std::size_t(d)], d, p);
-        if (c.found && (!best.found || c.quality < best.quality || (c.quality == best.quality && c.size < best.size))) best = c;
+        if (better(c, best)) best = c;
       }
       const Donor& g = don[t];
       if (!best.found) continue;   // orphan: the fallback, not a search result
-      diff += g.block != best.block || g.quality != best.quality || g.size != best.size;
+      diff += better(best, g) || better(g, best);   // not the same place in the total donor order
     }
   }
   return diff;

@@ -252,7 +252,7 @@ TEST(OversetDonorSearch, WalkFromHintsChoosesTheSameDonorsAsTheFullBinSearch) {
         for (int d = 0; d < 3; ++d) {
           if (d == bi) continue;
           Donor c = ref[std::size_t(d)].find_in_bin(S.blocks[std::size_t(d)], d, p);
-          if (c.found && (!best.found || c.quality < best.quality || (c.quality == best.quality && c.size < best.size))) best = c;
+          if (better(c, best)) best = c;   // the total donor order
         }
         if (!best.found) continue;   // an orphan
         EXPECT_EQ(don[t].block, best.block) << bi << " " << t;
