@@ -1,10 +1,10 @@
 // Overset connectivity and the multi-block pseudo-iteration (graph/connectivity.hpp,
 // graph/multiblock.hpp) on the hawkmoth grid system 1 (cases/hawkmoth/hover-g1.toml; run from
-// the source folder or set FLAPSIM_CASE), both wings flapping: stroke rotation
-// φ = (Φ/2) sin(2π t/T) about the vertical body axis, Φ = 2 rad, T = 1/n with U = 2Φ n r₂ = 1,
-// 200 steps per period. The last argument of every benchmark is the solver's thread count.
+// the source folder or set FLAPSIM_CASE), both wings flapping with the case's hover kinematics
+// (coupling::InsectMotion, body tethered), 200 steps per wingbeat. The last argument of every
+// benchmark is the solver's thread count.
 //   BM_HoleCut/threads:N, BM_DonorSearch/threads:N: the two halves of a connectivity update
-//     with both wings at mid-stroke; the donor search warm-started as in a run. Counter
+//     with the wings at t = 0 (mid-pronation); the donor search warm-started as in a run. Counter
 //     donor_diff: receivers whose donor differs from the reference search (every cell of the
 //     point's bin, DonorSearch::find_in_bin), checked once before the timing (0 expected).
 //   BM_HawkmothFlapping/threads:N: physical steps with a fixed 10 pseudo-iterations; counters
@@ -23,10 +23,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
-#include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "common/case.hpp"
+#include "coupling/insect_grids.hpp"
 #include "graph/multiblock.hpp"
 #include "meshgen/mesh_case.hpp"
 
@@ -36,46 +38,25 @@ using namespace flapsim::flow;
 
 namespace {
 
-using M3 = std::array<std::array<double, 3>, 3>;
-
-M3 mul(const M3& a, const M3& b) {
-  M3 r{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) r[i][j] += a[i][k] * b[k][j];
-  return r;
-}
-
-struct Flapping {
-  double amplitude = 2.0, r2 = 1.35;   // Φ (rad), r₂ (c)
-  double period() const { return 2 * amplitude * r2; }   // T = 1/n, n = U/(2Φ r₂), U = 1
-  // Wing frame at rest (docs/conventions.md "Frames"): right x_w = y_E, z_w = −x_E; left x_w = −y_E, z_w = −x_E.
-  RigidMotion at(double t, int side, double root_y) const {
-    const double w = 2 * std::numbers::pi / period(), phi = 0.5 * amplitude * std::sin(w * t) * side;
-    const double dphi = 0.5 * amplitude * w * std::cos(w * t) * side, ddphi = -0.5 * amplitude * w * w * std::sin(w * t) * side;
-    M3 R0 = side > 0 ? M3{{{0, 0, -1}, {1, 0, 0}, {0, -1, 0}}} : M3{{{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}}};
-    M3 Rz{{{std::cos(phi), -std::sin(phi), 0}, {std::sin(phi), std::cos(phi), 0}, {0, 0, 1}}};
-    RigidMotion s;
-    s.R = mul(Rz, R0);
-    s.X0 = {0, root_y * side, 0};
-    s.omega = {0, 0, dphi};
-    s.omega_dot = {0, 0, ddphi};
-    return s;
-  }
-};
-
-MultiBlockSetup hawkmoth(int threads) {
+// The hover-g1 grid system as the product moves it: coupling's insect blocks (the left wing's
+// grid mirrored, the insect's wing kinematics, the body tethered at the hover attitude, the
+// background at rest). period: the wingbeat period T (c/U).
+MultiBlockSetup hawkmoth(int threads, double* period = nullptr) {
   const char* env = std::getenv("FLAPSIM_CASE");
   const Case c = Case::load(env ? env : "cases/hawkmoth/hover-g1.toml");
-  meshgen::GridSystem gs = meshgen::build_grid_system(meshgen::read_mesh_case(c));
+  const meshgen::MeshCase m = meshgen::read_mesh_case(c);
+  const meshgen::GridSystem gs = meshgen::build_grid_system(m);
+  const std::optional<coupling::InsectMotion> im = coupling::read_insect_motion(c);
+  if (!im) throw std::runtime_error("the hover case names no insect ([flight] insect)");
+  if (period) *period = im->insect().T;
+  coupling::InsectBlocks ib = coupling::insect_blocks(gs, m, *im);
   MultiBlockSetup s;
-  Flapping f;
-  int side = 1;
-  for (auto& mb : gs.blocks) {
+  for (std::size_t b = 0; b < gs.blocks.size(); ++b) {
+    const meshgen::Block& mb = gs.blocks[b];
     std::array<FaceBc, 6> bc;
     OversetFaces of{};
-    if (mb.axes) {   // background: far field all round
-      for (auto& b : bc) b.type = bc_kind("farfield");
+    if (mb.axes) {   // background: far field all round, at rest (tethered)
+      for (auto& f : bc) f.type = bc_kind("farfield");
       s.motion.emplace_back();
     } else {         // wing grid: O cut periodic, j = 0 the sheet (slit) with the planform a wall
                      // part (docs/numerics.md, "Slit"), overset outer, root and tip faces
@@ -86,11 +67,9 @@ MultiBlockSetup hawkmoth(int threads) {
       bc[2].part_lo = mb.wall.k0;
       bc[2].part_hi = mb.wall.k1;
       of = {false, false, false, true, true, true};
-      const int sd = side;
-      side = -side;
-      s.motion.emplace_back([f, sd](double t) { return f.at(t, sd, 0.3); });
+      s.motion.push_back(ib.motion[b]);
     }
-    s.blocks.push_back(make_block(mb.grid, bc, "hover-g1"));
+    s.blocks.push_back(make_block(ib.grid[b], bc, "hover-g1"));
     s.faces.push_back(of);
   }
   s.overset.hole_margin = 0.02;
@@ -101,8 +80,8 @@ MultiBlockSetup hawkmoth(int threads) {
   return s;
 }
 
-std::unique_ptr<MultiBlockSolver> hawkmoth_solver(int threads) {
-  auto s = std::make_unique<MultiBlockSolver>(hawkmoth(threads));
+std::unique_ptr<MultiBlockSolver> hawkmoth_solver(int threads, double* period = nullptr) {
+  auto s = std::make_unique<MultiBlockSolver>(hawkmoth(threads, period));
   s->set_field([](double, double, double) { return std::array<double, 4>{0, 0, 0, 0}; });
   return s;
 }
@@ -158,8 +137,9 @@ double solved_nodes(const std::vector<Block>& blocks) {
 }
 
 void flapping_steps(benchmark::State& st, const PseudoControl& pc) {
-  auto s = hawkmoth_solver(int(st.range(0)));
-  const double dt = Flapping{}.period() / 200;
+  double period = 0;
+  auto s = hawkmoth_solver(int(st.range(0)), &period);
+  const double dt = period / 200;
   s->step(dt, pc);   // BDF1 start-up outside the timing
   const MultiBlockTiming t0 = s->timing();
   double exch = 0, overlap = 0, iter_wall = 0, its = 0;
