@@ -27,7 +27,7 @@ struct Line {
   LineCoeffs c;
   long ld = 0;
   void ensure(long ld_, long lines_dinv) {
-    ld = ld_;
+    ld = ld_ + long(simd_width);   // the padded SIMD lanes of a line (kernels/lusgs_K.hpp)
     if (long(buf.size()) < 24 * ld) buf.assign(std::size_t(24 * ld), 0.0);
     if (long(dinv.size()) < 16 * ld * lines_dinv) dinv.assign(std::size_t(16 * ld * lines_dinv), 0.0);
     double* p = buf.data();

@@ -8,11 +8,13 @@
 namespace flapsim::kernels {
 
 // Physical-time term of momentum, §6.1: res += (1/J)(b0 q − b1 qⁿ + b2 qⁿ⁻¹), with the b's
-// already divided by Δt (BDF2: 3/2, 2, 1/2; BDF1: 1, 1, 0).
+// already divided by Δt (BDF2: 3/2, 2, 1/2; BDF1: 1, 1, 0). Whole SIMD batches past n, as
+// viscous_node. spectral_node and the norms below stay exact: r is read in the ghost layer at
+// an O cut, and the norms must see the n nodes only.
 template <class Arch>
 void bdf_node(Arch, Q4 q, Q4 qn, Q4 qnm1, const double* vol, double b0, double b1, double b2,
               Q4w res, std::size_t n) {
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V c0(b0), c1(b1), c2(b2);
     V vl = v::load<V>(vol + i);

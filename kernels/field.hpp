@@ -21,7 +21,9 @@ struct Layout {
 
   Layout() = default;
   Layout(int ni_, int nj_, int nk_) : ni(ni_), nj(nj_), nk(nk_) {
-    ld = ((ni + 2 * ng + 7) / 8) * 8;
+    // a multiple of 8 with room for the padded SIMD lanes of a whole line (simd_for_padded):
+    // round_up(ni, 8) nodes plus the ghosts, so a line's last batch stays in its own storage
+    ld = ((((ni + 7) / 8) * 8 + 2 * ng + 7) / 8) * 8;
     sk = ld * (nj + 2 * ng);
     size = sk * (nk + 2 * ng);
     origin = ng + ng * ld + ng * sk;

@@ -9,6 +9,8 @@
 //                                    − ΔE⁻_{m−1/2} + 2ΔE⁻_{m+1/2} − ΔE⁻_{m+3/2}],  c3 = (1−κ)/4
 // minus u_m G_m with G_m = ½(S_t,m+1 − S_t,m−1): the discrete GCL defect of rigidly rotating
 // grids (§8.3), so uniform flow stays uniform on moving grids.
+// flux_fds_face(_low) and flux_fds_node run whole SIMD batches past n (simd_for_padded): the
+// rows they write need round_up(n, W) entries (kernels::Layout and the face rows leave room).
 #include <cstddef>
 
 #include "kernels/ac_jacobian_K.hpp"
@@ -45,7 +47,7 @@ struct FdsParams {
 // part is 4th order); the continuity row stays whole, or the pseudo-iteration loses its pressure coupling.
 template <class Arch>
 void flux_fds_face_low(Arch, Q4 qL, Q4 qR, Metric mL, Metric mR, FaceDiff out, std::size_t n, const FdsParams& prm) {
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5), beta(prm.beta), ent(prm.entropy), floor2(prm.low_floor * prm.low_floor);
     const Dir<V> S = Dir<V>::mean(mL, mR, i);
@@ -70,7 +72,7 @@ template <class Arch>
 void flux_fds_face(Arch arch, Q4 qL, Q4 qR, Metric mL, Metric mR, FaceDiff out, std::size_t n,
                    const FdsParams& prm) {
   if (prm.low_floor > 0) return flux_fds_face_low(arch, qL, qR, mL, mR, out, n, prm);
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5), beta(prm.beta), ent(prm.entropy);
     const Dir<V> S = Dir<V>::mean(mL, mR, i);
@@ -91,7 +93,7 @@ template <class Arch>
 void flux_fds_node(Arch, Q4 q, Metric m, long s, FaceDiff fa, FaceDiff fb, FaceDiff fc, FaceDiff fd,
                    Q4w res, std::size_t n, const FdsParams& prm) {
   const double c3d = 0.25 * (1.0 - prm.kappa);
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5), beta(prm.beta), c3(c3d), two(2.0);
     auto E = [&](long o) { return ac_flux(beta, Dir<V>::load(m.shift(o), i), State<V>::load(q.shift(o), i)); };   // E at node m+o

@@ -8,6 +8,9 @@
 // Vectorisation: in the k-outer, j-middle, i-inner sweep the j- and k-neighbour terms of a
 // whole i-line are known before the line starts, so they are SIMD over i (lusgs_neighbour);
 // only the i-recurrence is scalar (lusgs_line_forward / _backward).
+// Every kernel here runs whole SIMD batches over round_up(n, W) nodes (simd_for_padded): the
+// line buffers it writes (acc, the recurrence coefficients, D⁻¹) need that many entries, and its
+// field reads run into the line's ghosts and padding; the extra lanes are never read.
 #include <cstddef>
 
 #include "kernels/ac_jacobian_K.hpp"
@@ -26,7 +29,7 @@ struct LusgsDiag {
 template <class Arch>
 void lusgs_neighbour(Arch, double sign, Q4 q_nb, Metric m_nb, const double* r_nb, Q4 dq_nb,
                      double beta, Q4w acc, std::size_t n) {
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5), sg(sign);
     const AcMatrix<V> A(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i), v::load<V>(q_nb.w + i));
@@ -51,7 +54,7 @@ template <class Arch>
 void lusgs_line_coeffs(Arch, int s, Q4 q, Metric mi, const LusgsDiag& d, Q4 acc, Q4 dq, double beta,
                        const LineCoeffs& c, std::size_t n) {
   const long nb = -s;   // offset of the neighbour the recurrence couples to
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5 * s), b(beta), dfac(d.dfac), tfac(d.tfac), one(1.0), sg(s > 0 ? 1.0 : -1.0);
     V D = dfac * (v::load<V>(d.r[0] + i) + v::load<V>(d.r[1] + i) + v::load<V>(d.r[2] + i));
@@ -135,7 +138,7 @@ inline void inverse4(const V m[16], V inv[16]) {
 template <class Arch>
 void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_nb, const double* r_nb, Q4 dq_nb,
                            double beta, double entropy, Q4w acc, std::size_t n) {
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V sg(sign), wt(weight);
     AcJacobian<V> a(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i), v::load<V>(q_nb.w + i),
@@ -160,7 +163,7 @@ struct BlockDiag {
 // + (b0/Δt)/J on the momentum rows. The low-dissipation convection's D ≤ |A| keeps this operator.
 template <class Arch>
 void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, double entropy, double* const dinv[16], std::size_t n) {
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V b(beta), ent(entropy), zero(0.0);
     V u = v::load<V>(q.u + i), vv = v::load<V>(q.v + i), w = v::load<V>(q.w + i);
@@ -189,7 +192,7 @@ template <class Arch>
 void lusgs_block_line_coeffs(Arch, int s, bool from_dq, Q4 q, const BlockDiag& d, const double* const dinv[16], Q4 acc,
                              Q4 dq, double beta, double entropy, const LineCoeffs& c, std::size_t n) {
   const long nb = -s;
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     V Di[16], B[16];
     for (int e = 0; e < 16; ++e) Di[e] = v::load<V>(dinv[e] + i);

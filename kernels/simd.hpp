@@ -71,4 +71,19 @@ inline void simd_for(std::size_t n, F&& body) {
   for (; i < n; ++i) body(0.0, i);
 }
 
+// Runs body(V{}, i) over i in [0, round_up(n, W)) in full SIMD batches: no scalar tail, whose
+// per-node cost is that of a whole batch (a 62-node line: 7 batches and 6 scalar passes). The
+// caller guarantees that every array the body reads or writes holds round_up(n, W) entries from
+// its start and that nothing reads the extra lanes' results (line buffers with slack; field
+// reads that run into the ghosts and padding of the line). The scalar twin runs over n.
+template <class Arch, class F>
+inline void simd_for_padded(std::size_t n, F&& body) {
+  if constexpr (std::is_same_v<Arch, scalar>) {
+    for (std::size_t i = 0; i < n; ++i) body(0.0, i);
+  } else {
+    using B = vec_t<Arch>;
+    for (std::size_t i = 0; i < n; i += B::size) body(B{}, i);
+  }
+}
+
 }  // namespace flapsim::kernels

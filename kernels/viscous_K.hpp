@@ -3,7 +3,8 @@
 //   V(φ) = (1/Re) Σ_l Σ_m δ_l( a^{lm} δ_m φ ),   a^{lm} = g^{lm}/J = J S^l·S^m
 // diagonal terms compact with face coefficients ½(a_m + a_{m±1}), cross terms central of
 // central: ¼[a^{lm}_{+l}(φ_{+l+m} − φ_{+l−m}) − a^{lm}_{−l}(φ_{−l+m} − φ_{−l−m})].
-// Subtracted from the residual of u, v, w (R = Σ δ(E − E_v)).
+// Subtracted from the residual of u, v, w (R = Σ δ(E − E_v)). Whole SIMD batches past n
+// (simd_for_padded): the residual row needs round_up(n, W) entries (kernels::Layout leaves room).
 #include <cstddef>
 
 #include "kernels/flux_fds_K.hpp"
@@ -28,7 +29,7 @@ template <class Arch>
 void viscous_node(Arch, Q4 q, ViscCoef c, const long s[3], const bool act[3], Q4w res, std::size_t n,
                   double inv_re) {
   const double* f[3] = {q.u, q.v, q.w};
-  simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V half(0.5), quarter(0.25);
     V f0[3], acc[3];

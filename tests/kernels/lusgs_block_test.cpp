@@ -17,14 +17,15 @@ namespace {
 
 // One line of n nodes with a neighbour on each side: fields indexed −1 … n.
 struct LineData {
-  static constexpr int n = 21;   // not a multiple of any SIMD width: the scalar tail runs too
+  static constexpr int n = 21;      // not a multiple of any SIMD width: padded lanes run too
+  static constexpr int slack = 16;  // what the padded lanes read and write past the line
   std::vector<std::vector<double>> f;
   explicit LineData(int count, unsigned seed) {
     std::mt19937 g(seed);
     std::uniform_real_distribution<double> U(-1, 1);
     for (int c = 0; c < count; ++c) {
       double a = U(g), b = U(g), k = 0.3 + 0.2 * U(g);
-      std::vector<double> vals(n + 2);
+      std::vector<double> vals(n + 2 + slack);
       for (int i = 0; i < n + 2; ++i) vals[std::size_t(i)] = a + b * std::sin(k * i + c);
       f.push_back(std::move(vals));
     }
@@ -50,10 +51,11 @@ struct Setup {
   }
 };
 
+// Over the line's n nodes (the padded lanes past it are scratch).
 double worst_rel(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
   double m = 0, s = 0;
   for (std::size_t c = 0; c < a.size(); ++c)
-    for (std::size_t i = 0; i < a[c].size(); ++i) {
+    for (std::size_t i = 0; i < std::size_t(LineData::n); ++i) {
       m = std::max(m, std::fabs(a[c][i] - b[c][i]));
       s = std::max(s, std::fabs(a[c][i]));
     }
@@ -67,7 +69,7 @@ void check_twins() {
   for (double sign : {+1.0, -1.0}) {
     std::vector<std::vector<double>> out[2];
     for (int t = 0; t < 2; ++t) {
-      out[t].assign(4, std::vector<double>(n, 0.25));
+      out[t].assign(4, std::vector<double>(n + LineData::slack, 0.25));
       Q4w acc{out[t][0].data(), out[t][1].data(), out[t][2].data(), out[t][3].data()};
       auto run = [&](auto tag) { lusgs_block_neighbour(tag, sign, -sign, st.q, st.m[1], st.d.p(26), st.dq, 10.0, 0.05, acc, n); };
       if (t == 0) run(scalar{}); else run(Arch{});
@@ -79,7 +81,7 @@ void check_twins() {
       const bool from_dq = s < 0 && act0 > 0;   // both forms of b
       std::vector<std::vector<double>> out[2];
       for (int t = 0; t < 2; ++t) {   // outputs: M (16), b (4), D⁻¹ (16)
-        out[t].assign(36, std::vector<double>(n, 0.0));
+        out[t].assign(36, std::vector<double>(n + LineData::slack, 0.0));
         LineCoeffs c;
         for (int e = 0; e < 16; ++e) c.m[e] = out[t][std::size_t(e)].data();
         for (int e = 0; e < 4; ++e) c.b[e] = out[t][std::size_t(16 + e)].data();
