@@ -222,7 +222,8 @@ ResNorms residual(Block& b, const FlowParams& prm, const TimeTerm& tt) {
   const Layout& L = b.L;
   tbb::parallel_for(0, L.nk, [&](int k) {   // only node rows are ever read
     for (int j = 0; j < L.nj; ++j)
-      for (int c = 0; c < 4; ++c) std::fill(b.res[c] + L.at(0, j, k), b.res[c] + L.at(0, j, k) + L.ni, 0.0);
+      for (int c = 0; c < 4; ++c)   // the padded SIMD lanes too (kernels/simd.hpp), so they never accumulate
+        std::fill(b.res[c] + L.at(0, j, k), b.res[c] + L.at(0, j, k) + long(padded_count(std::size_t(L.ni))), 0.0);
   });
   if (prm.upwind_order == 5)
     for (int d = 0; d < 3; ++d) five_smooth(b, d);

@@ -76,6 +76,9 @@ inline void simd_for(std::size_t n, F&& body) {
 // caller guarantees that every array the body reads or writes holds round_up(n, W) entries from
 // its start and that nothing reads the extra lanes' results (line buffers with slack; field
 // reads that run into the ghosts and padding of the line). The scalar twin runs over n.
+// round_up(n, W) of the build's SIMD width: the entries simd_for_padded touches.
+inline constexpr std::size_t padded_count(std::size_t n) { return (n + simd_width - 1) / simd_width * simd_width; }
+
 template <class Arch, class F>
 inline void simd_for_padded(std::size_t n, F&& body) {
   if constexpr (std::is_same_v<Arch, scalar>) {
