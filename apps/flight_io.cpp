@@ -1,5 +1,6 @@
 #include "apps/flight_io.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -16,13 +17,16 @@ using namespace flight;
 // first format was the payload alone; it stays readable.
 extern const char kFlightMagic[8];
 const char kFlightMagic[8] = {'F', 'L', 'A', 'P', 'F', 'L', 'T', '2'};
+// A disturbance run's checkpoint/flight.ckpt: the same frame around fly_disturbance's state.
+extern const char kDisturbanceMagic[8];
+const char kDisturbanceMagic[8] = {'F', 'L', 'A', 'P', 'D', 'S', 'T', '1'};
 
 // What defines the flight a checkpoint holds a state of: the time step, the mode, the insect
 // (mass, period, chord: another insect file differs) and the quasi-steady model's settings. Not
 // the kinematics: the checkpoint carries the (trimmed) angles it flew.
 run::ProblemParams flight_problem(const FlightCase& fc) {
   const QuasiSteadyParams& q = fc.qs;
-  return {{"flight.steps_per_wingbeat", {double(fc.steps)}},
+  run::ProblemParams pp{{"flight.steps_per_wingbeat", {double(fc.steps)}},
           {"flight.mode", {fc.tethered ? 1.0 : 0.0}},   // 1 tethered, 0 free
           {"flight.insect (mass, T, c)", {fc.insect.mass(), fc.insect.T, fc.insect.ref.c}},
           {"aero.cl", {q.cl.begin(), q.cl.end()}},
@@ -30,6 +34,19 @@ run::ProblemParams flight_problem(const FlightCase& fc) {
           {"aero (rotational, added_mass, c_rot, strips)", {double(q.rotational), double(q.added_mass), q.c_rot, double(q.strips)}},
           {"aero (added_mass_model kirchhoff, added_mass_scale, induced_inflow)",
            {double(q.kirchhoff), q.added_mass_scale, double(q.induced_inflow)}}};
+  return pp;
+}
+
+// A disturbance run's checkpoint also holds its disturbance (a trim's, read by the gust runs
+// started from it, does not).
+run::ProblemParams flight_problem(const FlightCase& fc, const char* magic) {
+  run::ProblemParams pp = flight_problem(fc);
+  if (std::memcmp(magic, kDisturbanceMagic, 8) == 0) {
+    const auto& t = disturbance_types();
+    const double type = double(std::find(t.begin(), t.end(), fc.disturbance_type) - t.begin());
+    pp.push_back({"disturbance (type, magnitude, ramp)", {type, fc.disturbance_magnitude, fc.dist.ramp}});
+  }
+  return pp;
 }
 
 namespace {
@@ -47,7 +64,7 @@ struct Writer {
 std::string seal_flight_checkpoint(const FlightCase& fc, const std::string& payload, const char* magic) {
   Writer w;
   w.raw(magic, 8);
-  const run::ProblemParams pp = flight_problem(fc);
+  const run::ProblemParams pp = flight_problem(fc, magic);
   w.count(pp.size());
   for (const auto& p : pp) {
     w.count(p.name.size());
@@ -93,7 +110,7 @@ std::string open_flight_checkpoint(const FlightCase& fc, const std::filesystem::
     std::memcpy(p.value.data(), data.data() + at, p.value.size() * 8);
     at += p.value.size() * 8;
   }
-  run::check_problem(file, pp, flight_problem(fc));
+  run::check_problem(file, pp, flight_problem(fc, magic));
   return data.substr(at, end - at);
 }
 

@@ -34,6 +34,7 @@ std::unique_ptr<FlightSetup> open_flight_case(const std::string& file, int threa
 // magic or problem does not match the case.
 extern const char kFlightMagic[8];   // checkpoint/flight.ckpt of a run
 extern const char kTrimMagic[8];     // checkpoint/trim.ckpt of a time-marching model's trim
+extern const char kDisturbanceMagic[8];   // checkpoint/flight.ckpt of a disturbance run
 std::string seal_flight_checkpoint(const flight::FlightCase& fc, const std::string& payload, const char* magic = kFlightMagic);
 std::string open_flight_checkpoint(const flight::FlightCase& fc, const std::filesystem::path& file, const std::string& data,
                                    const char* magic = kFlightMagic);

@@ -35,7 +35,8 @@ std::shared_ptr<CaseOptions> add_case_options(CLI::App& sub, const std::string& 
 // The case with --set KEY=VALUE over its keys (Case::with, as a study's levels set theirs).
 static Case with_settings(const Case& c, const std::vector<std::string>& set) {
   if (set.empty()) return c;
-  std::string text;
+  // A key set twice takes its last value (a script's defaults, then the user's).
+  std::vector<std::pair<std::string, std::string>> kvs;
   for (const std::string& kv : set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--set", kv, "KEY=VALUE, e.g. flight.wingbeats=1");
@@ -44,8 +45,13 @@ static Case with_settings(const Case& c, const std::vector<std::string>& set) {
       x.erase(x.find_last_not_of(" \t") + 1);
       return x;
     };
-    text += "\"" + trim(kv.substr(0, eq)) + "\" = " + trim(kv.substr(eq + 1)) + "\n";
+    const std::string key = trim(kv.substr(0, eq)), value = trim(kv.substr(eq + 1));
+    auto same = std::find_if(kvs.begin(), kvs.end(), [&](const auto& p) { return p.first == key; });
+    if (same != kvs.end()) same->second = value;
+    else kvs.emplace_back(key, value);
   }
+  std::string text;
+  for (const auto& [key, value] : kvs) text += "\"" + key + "\" = " + value + "\n";
   toml::table t;
   try {
     t = toml::parse(text);

@@ -1,7 +1,11 @@
 #include "flight/disturbance.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
 
+#include "common/error.hpp"
 #include "common/progress.hpp"
 
 namespace flapsim::flight {
@@ -25,16 +29,36 @@ State8 disturbance_delta(const std::string& type, double a) {
   return d;
 }
 
+// A checkpoint state: origin (the simulator's time at the end of the ramp), free steps flown,
+// then Simulator::save.
+double disturbance_checkpoint_time(const std::string& state) {
+  double origin = std::numeric_limits<double>::quiet_NaN();
+  if (state.size() >= 16) std::memcpy(&origin, state.data(), 8);
+  return Simulator::saved_time(state, 16) - origin;
+}
+
 DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimOptions& o, int steps,
                                   const Period& orbit, const State8& delta, const DisturbanceOptions& d,
                                   const std::function<void(double, const BodyState&, const Loads&)>& sink,
-                                  const WarmStart* warm) {
+                                  const WarmStart* warm, const DisturbanceCheckpoints* ck) {
   SimOptions so = o;
   so.dt = ins.T / steps;
   Simulator sim(ins, aero, so);
   const int nr = warm ? int(warm->path.size()) - 1 : int(std::lround(d.ramp * steps));
   double origin = 0;   // the simulator's time at the end of the ramp: the sink's t = 0
-  if (warm) {
+  long n = 0;          // free steps flown
+  if (ck && ck->resume) {
+    std::istringstream in(*ck->resume, std::ios::binary);
+    in.read(reinterpret_cast<char*>(&origin), sizeof origin);
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    if (!in || !std::isfinite(origin) || n < 0) throw RunError("disturbance checkpoint: a truncated or corrupt head");
+    try {
+      sim.restore(in);
+    } catch (const RunError& e) {
+      throw RunError(std::string("disturbance checkpoint: ") + e.what());
+    }
+    if (in.peek() != std::char_traits<char>::eof()) throw RunError("disturbance checkpoint: bytes past the simulator's state");
+  } else if (warm) {
     // The flow of the trimmed orbit at -ramp T; the path from there to t = 0 plus s(t) of the
     // disturbance and of what the path misses the orbit's start by.
     warm->restore(sim);
@@ -62,19 +86,31 @@ DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimO
       sink(sim.t(), sim.state(), sim.loads());
     }
   }
+  auto checkpoint = [&] {
+    if (!ck || !ck->save || !pack(sim.state()).allFinite()) return;   // keep the last good one
+    std::ostringstream out(std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&origin), sizeof origin);
+    out.write(reinterpret_cast<const char*>(&n), sizeof n);
+    sim.save(out);
+    ck->save(out.str());
+  };
   DisturbanceResult r;
   const long total = std::lround(d.wingbeats * steps);
   Progress prog("disturbance");
-  for (long n = 0; n < total; ++n) {
+  r.tumbled = sim.state().tilt() > d.tumble;   // a resumed run that had tumbled flies no further
+  while (!r.tumbled && n < total) {
     sim.step();
+    ++n;
     sink(sim.t() - origin, sim.state(), sim.loads());
-    prog.update(double(n + 1), double(total), "t/T " + std::to_string((sim.t() - origin) / ins.T));
+    prog.update(double(n), double(total), "t/T " + std::to_string((sim.t() - origin) / ins.T));
     if (sim.state().tilt() > d.tumble || !pack(sim.state()).allFinite()) {
       r.tumbled = true;
       break;
     }
     if (interrupt_requested()) break;
+    if (ck && ck->every > 0 && n % ck->every == 0 && n < total) checkpoint();
   }
+  checkpoint();
   r.t_end = sim.t() - origin;
   return r;
 }

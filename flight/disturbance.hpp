@@ -29,13 +29,26 @@ struct DisturbanceResult {
   double t_end = 0;           // c/U
 };
 
+// A disturbance run's checkpoints (the caller seals and stores them): `save` receives the run's
+// state (the time origin, the free steps flown, the simulator with its aerodynamic model's
+// state) every `every` free steps, after the last step and on Ctrl-C; with `resume`, a state
+// `save` was given, the run continues from it bit for bit (the ramp is behind it).
+struct DisturbanceCheckpoints {
+  long every = 0;                                   // free steps; 0: after the last step only
+  std::function<void(const std::string&)> save;
+  const std::string* resume = nullptr;
+};
+// The time since the end of the ramp (c/U) a checkpoint state holds (NaN if it is short).
+double disturbance_checkpoint_time(const std::string& state);
+
 // Flies the disturbance; `sink(t, x, loads)` receives every step from t = -ramp T on. The orbit
 // must be the recorded trimmed wingbeat (fly_period(..., record = true)) at the same step. With
 // `warm` (a time-marching model: the trim's warm start at -ramp T) the flow continues from it and
-// the ramp runs along its path; t counts from the end of the ramp either way.
+// the ramp runs along its path; t counts from the end of the ramp either way. A resumed run
+// gives the sink only the steps after its checkpoint.
 DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimOptions& o, int steps,
                                   const Period& orbit, const State8& delta, const DisturbanceOptions& d,
                                   const std::function<void(double, const BodyState&, const Loads&)>& sink,
-                                  const WarmStart* warm = nullptr);
+                                  const WarmStart* warm = nullptr, const DisturbanceCheckpoints* ck = nullptr);
 
 }  // namespace flapsim::flight

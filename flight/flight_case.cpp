@@ -99,6 +99,7 @@ FlightCase read_flight_case(const Case& c) {
   }
   fc.dist.tumble = f.positive("tumble_deg", 80.0) * deg;
   fc.output_every = f.positive("output_every", 1);
+  fc.checkpoint_every = f.positive("checkpoint_every", long(fc.steps));
 
   const Section a = root.sub("aero");
   fc.aero_model = a.get("model", "quasi-steady");

@@ -31,6 +31,7 @@ struct FlightCase {
   int steps = 200;                  // per wingbeat
   SimOptions sim;
   int output_every = 1;
+  long checkpoint_every = 200;      // steps (the case's default: one wingbeat)
   TrimOptions trim;
   StabilityOptions stability;
   bool disturbance = false;

@@ -1,6 +1,8 @@
 #include "flight/simulator.hpp"
 
+#include <cstring>
 #include <istream>
+#include <limits>
 #include <ostream>
 
 #include "common/error.hpp"
@@ -87,6 +89,12 @@ static void put(std::ostream& o, const double* v, std::size_t n) {
 static void get(std::istream& i, double* v, std::size_t n) {
   i.read(reinterpret_cast<char*>(v), std::streamsize(n * sizeof(double)));
   if (!i) throw RunError("checkpoint is truncated");
+}
+
+double Simulator::saved_time(const std::string& blob, std::size_t at) {
+  double t = std::numeric_limits<double>::quiet_NaN();   // the head's first field (save below)
+  if (blob.size() >= at + sizeof t) std::memcpy(&t, blob.data() + at, sizeof t);
+  return t;
 }
 
 void Simulator::save(std::ostream& out) const {

@@ -10,6 +10,7 @@
 // ∫ C_Eb F_A dt (earth-axis aerodynamic impulse) and ∫ pitch dt.
 #include <functional>
 #include <iosfwd>
+#include <string>
 
 #include "flight/aero.hpp"
 
@@ -44,6 +45,8 @@ class Simulator {
   // state (AeroModel::save). restore() continues bit for bit where save() left.
   void save(std::ostream& out) const;
   void restore(std::istream& in);
+  // The time held by a save() record that starts at byte `at` of `blob` (NaN if it is short).
+  static double saved_time(const std::string& blob, std::size_t at);
 
  private:
   using Ext = Eigen::Matrix<double, 17, 1>;

@@ -420,7 +420,8 @@ void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks) {
   }
 }
 
-void trim_history(const fs::path& path, long last) {
+void trim_history(const fs::path& path, double last) {
+  const double upto = last + 1e-9 * std::max(1.0, std::abs(last));
   if (!fs::exists(path)) return;
   const std::string text = read_file(path);
   std::string kept;
@@ -430,7 +431,7 @@ void trim_history(const fs::path& path, long last) {
     std::size_t end = text.find('\n', at);
     if (end == std::string::npos) break;   // a row cut short by a kill
     const std::string line = text.substr(at, end + 1 - at);
-    if (header || std::strtod(line.c_str(), nullptr) <= double(last)) kept += line;
+    if (header || std::strtod(line.c_str(), nullptr) <= upto) kept += line;
     header = false;
     at = end + 1;
   }

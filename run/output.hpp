@@ -110,8 +110,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, const std::string& 
 // Copies the checkpoint's q and qn into the blocks (node values; ghosts filled from them).
 // Call after the blocks were moved to the checkpoint's time and the connectivity rebuilt.
 void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks);
-// A restarted run's history continues after the checkpoint: rows whose first column (step or
-// iteration) is past `last` (written after the checkpoint by the run that stopped) are dropped.
-void trim_history(const std::filesystem::path& path, long last);
+// A restarted run's history continues after the checkpoint: rows whose first column (step,
+// iteration or time) is past `last` (written after the checkpoint by the run that stopped) are
+// dropped. A time is compared with the relative slack of the rows' 10 printed digits.
+void trim_history(const std::filesystem::path& path, double last);
 
 }  // namespace flapsim::run

@@ -51,6 +51,39 @@ TEST(CfdTrimCommand, TrimCheckpointStartsAGustWithoutRetrimAndADamagedOneIsRefus
   // header, the ramp's 2 + 1 rows from t = -0.1 T, then 4 free steps
   EXPECT_EQ(std::count(dev.begin(), dev.end(), '\n'), 1 + 3 + 4);
 
+  // The gust checkpoints every flight.checkpoint_every steps with its flow: 0.1 T, then a
+  // restart to 0.2 T, gives the continuous run's history and disturbance rows byte for byte.
+  const std::string half = " --out " + (kOut / "gust-half").string() + kFast + " --set flight.checkpoint_every=2" +
+                           " --set 'trim.from=\"" + (kOut / "trim").string() + "\"'";
+  ASSERT_EQ(tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + half + " --set flight.wingbeats=0.1").code, 0);
+  auto h = tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + half + " --set flight.wingbeats=0.2 --restart " +
+                              (kOut / "gust-half").string());
+  ASSERT_EQ(h.code, 0) << h.err;
+  for (const char* f : {"history.csv", "disturbance.csv"})
+    EXPECT_TRUE(read_file(kOut / "gust" / f) == read_file(kOut / "gust-half" / f)) << f << ": the restarted gust differs";
+
+  // A gust whose flow diverges (central convection, no entropy fix, CFL 1000, two pseudo-
+  // iterations per step: it blows up a few steps after the ramp) stops with the flow's diagnostic,
+  // says so in summary.json and keeps its last checkpoint; a restart from it is accepted and
+  // replays the last step to the same diagnostic (the same block, cell and value).
+  const std::string bad_flow = kFast + " --set flight.wingbeats=1 --set flight.checkpoint_every=1 --set solver.max_iterations=2"
+                               " --set flow.kappa=1 --set flow.entropy_fix=0 --set solver.cfl=1000 --set 'trim.from=\"" +
+                               (kOut / "trim").string() + "\"'";
+  const fs::path dv = kOut / "gust-diverged";
+  auto d = tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + " --out " + dv.string() + bad_flow);
+  EXPECT_EQ(d.code, 1) << d.err;
+  for (const char* w : {"diverged at step", "block ", "cell (", "variable ", "last checkpoint kept"})
+    EXPECT_NE(d.err.find(w), std::string::npos) << w << " missing from: " << d.err;
+  const Json ds = Json::parse(read_file(dv / "summary.json"));
+  EXPECT_EQ(ds.find("results")->find("status")->string(), "diverged");
+  ASSERT_TRUE(fs::exists(dv / "checkpoint" / "flight.ckpt"));
+  auto again = tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + " --out " + (kOut / "gust-again").string() +
+                                  bad_flow + " --restart " + dv.string());
+  EXPECT_EQ(again.code, 1) << again.err;
+  auto diagnostic = [](const std::string& err) { return err.substr(err.find("diverged at step")); };
+  ASSERT_NE(again.err.find("diverged at step"), std::string::npos) << again.err;
+  EXPECT_EQ(diagnostic(again.err).substr(0, 120), diagnostic(d.err).substr(0, 120));
+
   // One flipped byte in the flow part of the checkpoint: exit 2 naming the file.
   const fs::path ck = kOut / "trim" / "checkpoint" / "trim.ckpt";
   std::string bytes = read_file(ck);

@@ -100,14 +100,15 @@ TEST(Cli, DirectoryOrDeviceAsCaseFileExitsTwoNamingThePath) {
   }
 }
 
-// --set KEY=VALUE replaces a case key: the run's summary records the value set, a misspelled key
-// is the case file's bad input as if the file had it, and a malformed setting names --set.
+// --set KEY=VALUE replaces a case key: the run's summary records the value set, a key set twice
+// takes the last value (before: a TOML "cannot redefine" error), a misspelled key is the case
+// file's bad input as if the file had it, and a malformed setting names --set.
 TEST(Cli, SetReplacesACaseKeyCheckedAsTheFilesOwn) {
   auto p = write_case("set.toml", "[case]\nname = \"set\"\n[grid]\npoints = [9, 9, 2]\n[bc]\nj_hi = { type = \"wall\", velocity = [1.0, 0.0, 0.0] }\nk_lo = \"periodic\"\nk_hi = \"periodic\"\n"
                                   "[flow]\nre = 10\n[solver]\nmax_iterations = 50\n");
   fs::path out = p.parent_path() / "set-out";
   fs::remove_all(out);
-  Result r = run_cli("run " + p.string() + " --out " + out.string() + " --threads 1 --set flow.re=25 --set 'solver.max_iterations = 3'");
+  Result r = run_cli("run " + p.string() + " --out " + out.string() + " --threads 1 --set solver.max_iterations=7 --set flow.re=25 --set 'solver.max_iterations = 3'");
   EXPECT_LE(r.code, 1) << r.err;   // 3 iterations: not converged (1) is the expected outcome
   const flapsim::Json s = flapsim::Json::parse(flapsim::read_file(out / "summary.json"));
   EXPECT_EQ(s.at_path("inputs.flow.re")->number(), 25.0);

@@ -5,6 +5,7 @@
 #include "tests/flapsim_cli.hpp"
 
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -140,10 +141,42 @@ TEST(FlightCommands, RestartEqualsAContinuousRunBitForBit) {
   fs::remove_all(b);
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + a.string()), 0);
   ASSERT_EQ(flapsim_cmd("run " + c2 + " --out " + b.string()), 0);
+  // A run killed after its checkpoint has written rows past it: the restart drops them.
+  std::ofstream(b / "history.csv", std::ios::app) << "20,1,2,3\n20.1,1,2,3\n";
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + b.string() + " --restart " + b.string()), 0);
   const std::string ha = read_file(a / "history.csv"), hb = read_file(b / "history.csv");
   EXPECT_GT(ha.size(), 1000u);
   EXPECT_TRUE(ha == hb) << "restarted history differs from the continuous one";
+}
+
+// A disturbance run (the lateral gust from the trimmed hover) checkpoints every
+// flight.checkpoint_every steps: two wingbeats, then a restart to four (after rows a killed run
+// wrote past its last checkpoint), give the four-wingbeat run's history.csv and disturbance.csv
+// byte for byte; a restart with another gust is refused naming the checkpoint and the key.
+TEST(FlightCommands, DisturbanceRestartEqualsAContinuousRunBitForBit) {
+  auto body = [&](int wb, double v) {
+    return "[case]\nname = \"g\"\n[flight]\ninsect = \"" + kInsect + "\"\nwingbeats = " + std::to_string(wb) +
+           "\nsteps_per_wingbeat = 100\ncheckpoint_every = 30\nintegrator = \"heun\"\n[aero]\nmodel = \"quasi-steady\"\n"
+           "[disturbance]\ntype = \"lateral\"\nmagnitude = " + std::to_string(v) + "\nlinear = false\n";
+  };
+  const std::string c2 = write_case("gust2.toml", body(2, 0.1)), c4 = write_case("gust4.toml", body(4, 0.1));
+  const fs::path a = kOut / "gust-a", b = kOut / "gust-b", r = kOut / "gust-r";
+  for (const fs::path& d : {a, b, r}) fs::remove_all(d);
+  ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + a.string()), 0);
+  ASSERT_EQ(flapsim_cmd("run " + c2 + " --out " + b.string()), 0);
+  for (const char* f : {"history.csv", "disturbance.csv"}) std::ofstream(b / f, std::ios::app) << "40,1,2,3\n";
+  ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + b.string() + " --restart " + b.string()), 0);
+  for (const char* f : {"history.csv", "disturbance.csv"}) {
+    const std::string ta = read_file(a / f), tb = read_file(b / f);
+    EXPECT_GT(std::count(ta.begin(), ta.end(), '\n'), 400) << f;   // header, the ramp's 11 rows, 400 steps
+    EXPECT_TRUE(ta == tb) << f << ": the restarted run differs from the continuous one";
+  }
+  const Json sa = Json::parse(read_file(a / "summary.json")), sb = Json::parse(read_file(b / "summary.json"));
+  EXPECT_EQ(sa.find("results")->find("t_end")->number(), sb.find("results")->find("t_end")->number());
+  std::string err;
+  EXPECT_EQ(flapsim_cmd("run " + write_case("gust4-other.toml", body(4, 0.2)) + " --out " + r.string() + " --restart " + b.string(), &err), 2) << err;
+  EXPECT_NE(err.find("flight.ckpt"), std::string::npos) << err;
+  EXPECT_NE(err.find("disturbance"), std::string::npos) << err;
 }
 
 // A flight checkpoint with a flipped bit, cut short, or of another time step or quasi-steady model
