@@ -170,6 +170,7 @@ TrimResult read_trim_checkpoint(const std::filesystem::path& path, const FlightC
   r.residual = in.num();
   r.converged = in.num() != 0;
   r.periods = int(in.num());
+  r.scale = residual_scale(fc.insect);
   r.x0 = in.state();
   const std::size_t n = in.count(std::size_t(fc.steps) + 1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -295,6 +296,9 @@ Json trim_json(const TrimResult& r) {
   j["iterations"] = r.iterations;
   j["residual"] = r.residual;
   j["residual_history"] = Json::array(r.history);
+  // R_i divided by these (u0 w0 q0 theta0 drift_x drift_z mean_theta; U, U/c, rad): max |R| is a
+  // fraction of the weight (docs/flight.md §6.1)
+  j["residual_scale"] = Json::array(std::vector<double>(r.scale.data(), r.scale.data() + 7));
   j["wingbeats_flown"] = r.periods;
   if (!r.iterates.empty()) {   // a time-marching model's shooting: every iterate and its residual
     Json its = Json::Array{};

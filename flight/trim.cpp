@@ -1,6 +1,7 @@
 #include "flight/trim.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -132,18 +133,28 @@ Period fly_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int steps, Wa
   return p;
 }
 
+// docs/flight.md §6.1: a mean force of the weight W over one wingbeat changes a velocity by gT
+// and the mean velocity (the drift) by gT/2; a mean moment W c changes q by m g c T / I_yy and θ
+// by half that times T. The mean pitch is an attitude, not an imbalance: in degrees.
+Eigen::Matrix<double, 7, 1> residual_scale(const Insect& ins) {
+  const double gT = ins.g * ins.T, qT = ins.mass() * ins.g * ins.T / ins.I_body(1, 1);   // lengths in c
+  Eigen::Matrix<double, 7, 1> s;
+  s << gT, gT, qT, 0.5 * qT * ins.T, 0.5 * gT, 0.5 * gT, deg;
+  return s;
+}
+
 namespace {
 
 using Vec7 = Eigen::Matrix<double, 7, 1>;
 using Mat7 = Eigen::Matrix<double, 7, 7>;
 
 // The shooting residual of a wingbeat p flown from x0, z's state: periodic u, w, q, θ, no mean
-// drift, zero mean pitch (trim.hpp).
-Vec7 period_residual(const Period& p, const BodyState& x0, const Vec7& z, double T) {
+// drift, zero mean pitch (trim.hpp), each component divided by residual_scale(ins).
+Vec7 period_residual(const Period& p, const BodyState& x0, const Vec7& z, const Insect& ins) {
   Vec7 r;
   r << p.x1.v.x() - z(0), p.x1.v.z() - z(1), p.x1.w.y() - z(2), euler_angles(p.x1.q).pitch - z(3),
-      (p.x1.x.x() - x0.x.x()) / T, (p.x1.x.z() - x0.x.z()) / T, p.mean_pitch;
-  return r;
+      (p.x1.x.x() - x0.x.x()) / ins.T, (p.x1.x.z() - x0.x.z()) / ins.T, p.mean_pitch;
+  return r.cwiseQuotient(residual_scale(ins));
 }
 
 struct Shooting {
@@ -164,7 +175,7 @@ struct Shooting {
     ins.set_trim_params({z(4), z(5), z(6)});
     const BodyState x0 = state(z);
     ++periods;
-    return period_residual(fly_period(ins, aero, o, steps, x0), x0, z, ins.T);
+    return period_residual(fly_period(ins, aero, o, steps, x0), x0, z, ins);
   }
   Mat7 jacobian(const Vec7& z, const Vec7& r0, double h) {
     Mat7 J;
@@ -247,9 +258,11 @@ TrimResult trim_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int step
   hold.v.setZero();
   hold.w.setZero();
   TrimResult out;
+  out.scale = residual_scale(ins);
   out.warm = spin_up(ins, aero, o, steps, hold, to.spin_up, nr);
   double flown = to.spin_up - double(nr) / steps;   // the spin-up stops where the first ramp begins
-  Vec7 zp = Vec7::Zero(), rp = Vec7::Zero();
+  Vec7 zp = Vec7::Zero(), rp = Vec7::Zero(), zb = z, rb = Vec7::Zero();
+  double best = std::numeric_limits<double>::infinity();   // the smallest max |R| so far (at zb)
   // Step caps: velocities 0.05 U, rate 0.05 U/c, angles to.max_step.
   Vec7 cap;
   cap << 0.05, 0.05, 0.05, to.max_step, to.max_step, to.max_step, to.max_step;
@@ -257,7 +270,7 @@ TrimResult trim_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int step
     ins.set_trim_params({z(4), z(5), z(6)});
     out.orbit = fly_warm(ins, aero, o, steps, out.warm, qs.state(z));
     flown += 1 + double(nr) / steps;
-    const Vec7 r = period_residual(out.orbit, out.orbit.x.front(), z, ins.T);
+    const Vec7 r = period_residual(out.orbit, out.orbit.x.front(), z, ins);
     out.iterates.push_back(z);
     out.residuals.push_back(r);
     const double rn = r.cwiseAbs().maxCoeff();
@@ -272,21 +285,35 @@ TrimResult trim_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int step
                       return c;
                     }() + "]", true);
     if (!r.allFinite()) break;
-    if (it > 0) {   // Broyden's update with the step taken
-      const Vec7 s = z - zp, y = r - rp;
+    Vec7 zc = z, rc = r;   // where the next step starts
+    if (it > 0) {
+      const Vec7 s = z - zp, y = r - rp;   // Broyden's update with the step taken
       J += (y - J * s) * s.transpose() / s.squaredNorm();
+      // A step that grew the residual (the secant model led off, or the flow's scatter misled
+      // it): the next step from the best iterate, with what this one taught the Jacobian. (A
+      // fresh stateless Jacobian there instead forgets Broyden's corrections: from a Jacobian 30 %
+      // off the shooting then cycled, Trim.WarmStartedBroydenFromAWrongJacobianFindsTheDirectTrim.)
+      if (rn > best) {
+        zc = zb;
+        rc = rb;
+      }
+    }
+    if (rn < best) {
+      best = rn;
+      zb = z;
+      rb = r;
     }
     if (rn < to.tolerance) {
       out.converged = true;
       break;
     }
     if (interrupt_requested()) break;
-    Vec7 dz = J.colPivHouseholderQr().solve(-r);
+    Vec7 dz = J.colPivHouseholderQr().solve(-rc);
     const double over = dz.cwiseQuotient(cap).cwiseAbs().maxCoeff();
     if (over > 1) dz /= over;
-    zp = z;
-    rp = r;
-    z += dz;
+    zp = zc;
+    rp = rc;
+    z = zc + dz;
   }
   const Vec7 zt = out.iterates.back();   // the state the recorded wingbeat started from
   ins.set_trim_params({zt(4), zt(5), zt(6)});
@@ -323,6 +350,7 @@ TrimResult trim(Insect& ins, AeroModel& aero, const SimOptions& o, int steps, co
   if (to.seeded) z.head<4>() << to.seed.v.x(), to.seed.v.z(), to.seed.w.y(), euler_angles(to.seed.q).pitch;
   Vec7 r = sh.residual(z);
   TrimResult out;
+  out.scale = residual_scale(ins);
   Mat7 J;
   bool fresh = false, have_J = false;   // the Jacobian is built when the first step needs it
   for (int it = 0; it < to.max_iterations; ++it) {

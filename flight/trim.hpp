@@ -65,8 +65,14 @@ WarmStart spin_up(const Insect& ins, AeroModel& aero, const SimOptions& o, int s
 // wingbeat's start). `w` becomes that wingbeat's own end, so evaluations chain.
 Period fly_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int steps, WarmStart& w, const BodyState& target);
 
+// What each residual component is divided by: its change in one wingbeat from a mean force of
+// the weight (u, w: gT; drifts: gT/2) or a mean moment of weight × c (q: m g T / I_yy; θ(T) - θ0:
+// half that times T), so max |R| is the imbalance as a fraction of the weight, the same for every
+// insect (the dronefly's gT is a tenth of the hawkmoth's); the mean pitch in degrees.
+Eigen::Matrix<double, 7, 1> residual_scale(const Insect& ins);
+
 struct TrimOptions {
-  double tolerance = 1e-10;     // max |R_i|
+  double tolerance = 1e-10;     // max |R_i| (scaled by residual_scale)
   int max_iterations = 40;
   double fd_step = 1e-6;        // finite-difference step (U, U/c, rad)
   bool tethered_start = true;
@@ -90,7 +96,8 @@ struct TrimResult {
   bool converged = false;
   int iterations = 0;           // Newton/Broyden iterations
   int periods = 0;              // wingbeats flown in all
-  double residual = 0;          // max |R_i| at the end
+  double residual = 0;          // max |R_i| at the end (R scaled by `scale`)
+  Eigen::Matrix<double, 7, 1> scale = Eigen::Matrix<double, 7, 1>::Ones();   // residual_scale(ins)
   std::vector<double> history;  // max |R_i| per iteration
   Period orbit;                 // the trimmed wingbeat, recorded
   Eigen::MatrixXd monodromy;    // ∂X(T)/∂X(0), X = (u, v, w, p, q, r, φ, θ)

@@ -231,3 +231,26 @@ TEST(Trim, WarmStartMonodromyIsTheDirectMonodromy) {
   const double big = Md.cwiseAbs().maxCoeff();
   EXPECT_LT((Mw - Md).cwiseAbs().maxCoeff(), 1e-4 * big) << Mw << "\n\n" << Md;
 }
+
+// The scaled residual (docs/flight.md §6.1) reads as a fraction of the weight for every insect:
+// from the trimmed hover, a weight 2 % heavier sinks the insect by w(T) - w0 = 0.02 gT at most
+// (free fall of the imbalance; the flow's heave damping can only take from it), and the damping
+// over one wingbeat takes less than a tenth for both insects (the heave mode's time constant is
+// many wingbeats; measured 2.2 % hawkmoth, 1.3 % dronefly). Unscaled, the two insects'
+// residuals differ by the ratio of their gT, nine; a scale off by a factor fails either bound.
+TEST(Trim, ScaledResidualIsTheImbalanceAsAFractionOfTheWeight) {
+  for (const std::string name : {"hawkmoth", "dronefly"}) {
+    Insect ins = fixtures::insect(name);
+    QuasiSteady qs(ins, fixtures::qs_params(name));
+    const SimOptions rk4{Integrator::RK4, 0, 1};
+    TrimResult r = trim(ins, qs, rk4, 200, {});
+    ASSERT_TRUE(r.converged) << name;
+    const double sw = residual_scale(ins)(1);
+    EXPECT_NEAR(sw, ins.g * ins.T, 1e-15) << name;
+    ins.g *= 1.02;
+    const Period p = fly_period(ins, qs, rk4, 200, r.x0);
+    const double rw = (p.x1.v.z() - r.x0.v.z()) / sw;
+    EXPECT_LE(rw, 0.02 * (1 + 1e-9)) << name;
+    EXPECT_GT(rw, 0.02 * 0.9) << name;
+  }
+}
