@@ -127,7 +127,7 @@ int run_flight(Case& c, const RunOptions& opt) {
       res["t_end"] = dr.t_end;
       res["t_end_wingbeats"] = dr.t_end / ins.T;
       if (fc.linear && s.aero->stateful()) {
-        res["linear"] = "not computed: the linear prediction needs the stability derivatives of the flow solver (issue 10, item 5)";
+        res["linear"] = "not computed in the run: scripts/plot_floquet STABILITY_DIR OUT_DIR predicts it from the monodromy of a CFD `flapsim stability` run from the same trim";
       } else if (fc.linear) {
         StabilityResult st = stability(ins, *s.aero, fc.sim, fc.steps, fc.stability);
         j["longitudinal"] = linear_json(st.lon, ins.T);
