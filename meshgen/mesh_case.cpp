@@ -76,6 +76,8 @@ void read_wing(const Section& s, MeshCase& m) {
   if (!(2 * w.tip_rounding < m.planform.x_tip() - m.planform.x_root()))
     s.fail("tip_rounding", "less than half the span", num(w.tip_rounding));
   w.tip_extension = s.positive("tip_extension", w.tip_extension);
+  w.span_end_ratio = s.positive("span_end_ratio", w.span_end_ratio);
+  if (!(w.span_end_ratio <= 1)) s.fail("span_end_ratio", "a fraction in (0, 1] of the mean spanwise spacing", num(w.span_end_ratio));
   w.root_extension = s.get("root_extension", w.root_extension);
   if (w.root_extension < 0) s.fail("root_extension", "a length >= 0", num(w.root_extension));
   w.edge_spacing = s.positive("edge_spacing", w.edge_spacing);

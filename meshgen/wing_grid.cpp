@@ -245,8 +245,8 @@ std::vector<double> span_stations(const Planform& p, const WingGridSpec& s, int&
   const int nw = n - nr - nt;
   if (nw < 4) throw std::invalid_argument("span_stations: too few spanwise points");
   const double L = p.x_tip() - p.x_root();
-  // Wing: two-sided tanh, end spacing 0.4 of the mean, so root and tip are resolved.
-  const double beta = tanh_beta_for_end_spacing(nw, 0.4 / nw);
+  // Wing: two-sided tanh, end spacing span_end_ratio of the mean, so root and tip are resolved.
+  const double beta = tanh_beta_for_end_spacing(nw, s.span_end_ratio / nw);
   std::vector<double> x(s.nk);
   k_root = nr;
   k_tip = nr + nw;

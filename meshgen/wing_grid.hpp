@@ -45,6 +45,7 @@ struct WingGridSpec {
   double tip_rounding = 0.1;       // span over which the thickness closes at root and tip (c)
   double tip_extension = 2.6;      // sheet beyond the tip (c)
   double root_extension = 0.5;     // sheet beyond the root (c)
+  double span_end_ratio = 0.4;     // spanwise spacing at the root and tip stations / the wing's mean
   double edge_spacing = 0.0025;    // i spacing at leading and trailing edges (c, at chord c)
   double outer_uniformity = 0.7;   // 0: outer points are the wall points' normal projections,
                                    // 1: equally spaced along the outer boundary

@@ -138,7 +138,7 @@ struct MarchingTrim {
 // The CFD trim's algorithm (docs/flight.md §6.5) on a model whose answer is known: from the
 // supplement's CFD angles, with the Jacobian of a deliberately wrong model (lift and drag
 // coefficients 30 % low) that only Broyden's updates correct, the warm-started shooting reaches
-// the direct shooting's trim. Bound: both residuals are below 1e-9 (U, U/c, rad), so 1e-6 allows
+// the direct shooting's trim. Bound: both (scaled) residuals are below 1e-9, so 1e-6 allows
 // the shooting Jacobian's inverse a norm of up to 1e3. A chained evaluation flies 1.1 wingbeats
 // (ramp and wingbeat), the spin-up 1.9 (two less the first ramp), one advance per step: the
 // count of advances checks the wingbeats the summary reports.

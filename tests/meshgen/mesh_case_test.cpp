@@ -52,6 +52,9 @@ TEST(MeshCase, ImpossibleParametersNameTheKey) {
   // an edge spacing above the unclustered spacing clusters nothing (10 made the smoothing diverge: exit 1)
   EXPECT_EQ(key_of_error("[mesh.wing]\nedge_spacing = 10.0\n"), "mesh.wing.edge_spacing");
   EXPECT_EQ(key_of_error("[mesh.wing]\nedge_spacing = 0.02\n"), "(accepted)");   // below 0.0282 c at the default 73 points
+  // the stations' spanwise spacing is a fraction of the wing's mean, at most all of it
+  EXPECT_EQ(key_of_error("[mesh.wing]\nspan_end_ratio = 1.5\n"), "mesh.wing.span_end_ratio");
+  EXPECT_EQ(key_of_error("[mesh.wing]\nspan_end_ratio = 0.1\n"), "(accepted)");
   // two wings of one name would write one block over the other
   EXPECT_EQ(key_of_error("[[mesh.wings]]\nname = \"right\"\n[[mesh.wings]]\nname = \"right\"\n"), "mesh.wings[1].name");
 }
