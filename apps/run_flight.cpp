@@ -1,9 +1,10 @@
-// `flapsim run` for flight cases with aero = "quasi-steady": free flight (from the trimmed
-// hover or a given state), tethered flight, or a disturbance motion about the trimmed hover
-// (with its linear prediction). Writes history.csv, summary.json, checkpoint/flight.ckpt (free
-// and tethered runs: every wingbeat, at the end and on Ctrl-C; --restart DIR continues from it,
-// appending to history.csv), and for disturbances disturbance.csv (deviations from the hover)
-// and linear.csv.
+// `flapsim run` for flight cases (aero = "quasi-steady", or "cfd" in free flight): free flight
+// (from the trimmed hover or a given state), tethered flight, or a disturbance motion about the
+// trimmed hover (with its linear prediction for a stateless model). Writes history.csv,
+// summary.json, checkpoint/flight.ckpt (every flight.checkpoint_every steps, at the end and on
+// Ctrl-C; --restart DIR continues from it, appending to the histories), and for disturbances
+// disturbance.csv (deviations from the hover) and linear.csv. A run that fails after its start
+// (a diverging flow) writes summary.json with results.status and keeps its last checkpoint.
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -68,7 +69,7 @@ int run_flight(Case& c, const RunOptions& opt) {
   };
   long rows = 0;
   try {
-    if (restored.empty() || fc.disturbance) {
+    if (restored.empty() || disturbed) {
       if (fc.start_trim) {   // a tethered run takes the trimmed kinematics and stays at [initial]
         TrimResult r = run_trim(s, out, j);
         if (r.multipliers.size() > 0) j["floquet"] = floquet_json(r, ins.T);
