@@ -82,7 +82,8 @@ std::string seal_flight_checkpoint(const FlightCase& fc, const std::string& payl
 std::string open_flight_checkpoint(const FlightCase& fc, const std::filesystem::path& file, const std::string& data, const char* magic) {
   auto bad = [&](const std::string& what) { throw InputError(file.string(), "", "a checkpoint written by flapsim", what); };
   if (data.size() < 8 || std::memcmp(data.data(), magic, 8) != 0) {
-    if (std::memcmp(magic, kFlightMagic, 8) == 0) return data;   // the first format
+    // the first format (no magic); a file with another flapsim magic is another kind of run's
+    if (std::memcmp(magic, kFlightMagic, 8) == 0 && data.compare(0, 4, "FLAP") != 0) return data;
     bad("a file that does not start with its magic (" + std::string(magic, 8) + ")");
   }
   std::uint64_t stored = 0;
@@ -296,6 +297,8 @@ Json trim_json(const TrimResult& r) {
   j["iterations"] = r.iterations;
   j["residual"] = r.residual;
   j["residual_history"] = Json::array(r.history);
+  if (!r.history.empty())   // a CFD trim that stopped short ends where it last flew, not at its best
+    j["best_iteration"] = double(std::min_element(r.history.begin(), r.history.end()) - r.history.begin() + 1);
   // R_i divided by these (u0 w0 q0 theta0 drift_x drift_z mean_theta; U, U/c, rad): max |R| is a
   // fraction of the weight (docs/flight.md §6.1)
   j["residual_scale"] = Json::array(std::vector<double>(r.scale.data(), r.scale.data() + 7));

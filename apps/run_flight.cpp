@@ -83,6 +83,7 @@ int run_flight(Case& c, const RunOptions& opt) {
 
     if (!restored.empty()) {   // rows the stopped run wrote after its checkpoint go
       const double tk = disturbed ? disturbance_checkpoint_time(restored) : Simulator::saved_time(restored, (3 + 13) * sizeof(double));
+      if (!std::isfinite(tk)) throw InputError(from.string(), "", "a complete flight checkpoint of this case", "no time in it");
       for (const char* f : {"history.csv", "disturbance.csv"}) run::trim_history(out / f, tk);
     }
     FlightHistory hist(out / "history.csv", ins, !restored.empty());
@@ -122,6 +123,7 @@ int run_flight(Case& c, const RunOptions& opt) {
         if (restored.empty() || std::string(e.what()).rfind("disturbance checkpoint", 0) != 0) throw;
         throw InputError(from.string(), "", "a complete disturbance checkpoint of this case", e.what());
       }
+      res["status"] = interrupt_requested() ? "interrupted" : "completed";
       res["type"] = fc.disturbance_type;
       res["magnitude"] = fc.disturbance_magnitude;
       res["tumbled"] = dr.tumbled;
@@ -129,7 +131,7 @@ int run_flight(Case& c, const RunOptions& opt) {
       res["t_end_wingbeats"] = dr.t_end / ins.T;
       if (fc.linear && s.aero->stateful()) {
         res["linear"] = "not computed in the run: scripts/plot_floquet STABILITY_DIR OUT_DIR predicts it from the monodromy of a CFD `flapsim stability` run from the same trim";
-      } else if (fc.linear) {
+      } else if (fc.linear && !interrupt_requested()) {   // Ctrl-C: the motion so far, then stop
         StabilityResult st = stability(ins, *s.aero, fc.sim, fc.steps, fc.stability);
         j["longitudinal"] = linear_json(st.lon, ins.T);
         j["lateral"] = linear_json(st.lat, ins.T);
@@ -193,6 +195,7 @@ int run_flight(Case& c, const RunOptions& opt) {
       }
       checkpoint();
       prog.finish("");
+      res["status"] = interrupt_requested() ? "interrupted" : "completed";
       res["tumbled"] = tumbled;
       res["t_end"] = sim.t();
       res["t_end_wingbeats"] = sim.t() / ins.T;

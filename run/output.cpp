@@ -421,7 +421,9 @@ void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks) {
 }
 
 void trim_history(const fs::path& path, double last) {
-  const double upto = last + 1e-9 * std::max(1.0, std::abs(last));
+  char printed[32];   // `last` as the history rows print it (CsvWriter: %.10g), so its own row stays
+  std::snprintf(printed, sizeof printed, "%.10g", last);
+  const double upto = std::strtod(printed, nullptr);
   if (!fs::exists(path)) return;
   const std::string text = read_file(path);
   std::string kept;

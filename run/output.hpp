@@ -112,7 +112,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& dir, const std::string& 
 void restore_fields(const Checkpoint& ck, std::span<flow::Block> blocks);
 // A restarted run's history continues after the checkpoint: rows whose first column (step,
 // iteration or time) is past `last` (written after the checkpoint by the run that stopped) are
-// dropped. A time is compared with the relative slack of the rows' 10 printed digits.
+// dropped. `last` is compared as the rows print it (10 digits: exact for step counts).
 void trim_history(const std::filesystem::path& path, double last);
 
 }  // namespace flapsim::run

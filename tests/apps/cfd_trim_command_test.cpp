@@ -51,9 +51,9 @@ TEST(CfdTrimCommand, TrimCheckpointStartsAGustWithoutRetrimAndADamagedOneIsRefus
   // header, the ramp's 2 + 1 rows from t = -0.1 T, then 4 free steps
   EXPECT_EQ(std::count(dev.begin(), dev.end(), '\n'), 1 + 3 + 4);
 
-  // The gust checkpoints every flight.checkpoint_every steps with its flow: 0.1 T, then a
+  // The gust checkpoints with its flow (every step here, and after the last): 0.1 T, then a
   // restart to 0.2 T, gives the continuous run's history and disturbance rows byte for byte.
-  const std::string half = " --out " + (kOut / "gust-half").string() + kFast + " --set flight.checkpoint_every=2" +
+  const std::string half = " --out " + (kOut / "gust-half").string() + kFast + " --set flight.checkpoint_every=1" +
                            " --set 'trim.from=\"" + (kOut / "trim").string() + "\"'";
   ASSERT_EQ(tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + half + " --set flight.wingbeats=0.1").code, 0);
   auto h = tests::run_flapsim("run " + src("cases/hawkmoth/gust-g1.toml") + half + " --set flight.wingbeats=0.2 --restart " +

@@ -141,18 +141,20 @@ TEST(FlightCommands, RestartEqualsAContinuousRunBitForBit) {
   fs::remove_all(b);
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + a.string()), 0);
   ASSERT_EQ(flapsim_cmd("run " + c2 + " --out " + b.string()), 0);
-  // A run killed after its checkpoint has written rows past it: the restart drops them.
-  std::ofstream(b / "history.csv", std::ios::app) << "20,1,2,3\n20.1,1,2,3\n";
+  // A run killed after its checkpoint has written rows past it (the continuous run's own, from
+  // the first step after the checkpoint on): the restart drops exactly those.
+  fs::copy_file(a / "history.csv", b / "history.csv", fs::copy_options::overwrite_existing);
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + b.string() + " --restart " + b.string()), 0);
   const std::string ha = read_file(a / "history.csv"), hb = read_file(b / "history.csv");
   EXPECT_GT(ha.size(), 1000u);
   EXPECT_TRUE(ha == hb) << "restarted history differs from the continuous one";
 }
 
-// A disturbance run (the lateral gust from the trimmed hover) checkpoints every
-// flight.checkpoint_every steps: two wingbeats, then a restart to four (after rows a killed run
-// wrote past its last checkpoint), give the four-wingbeat run's history.csv and disturbance.csv
-// byte for byte; a restart with another gust is refused naming the checkpoint and the key.
+// A disturbance run (the lateral gust from the trimmed hover) checkpoints: two wingbeats, then a
+// restart to four (over histories holding rows past the checkpoint, as a killed run leaves
+// them: the continuous run's own), give the four-wingbeat run's history.csv and
+// disturbance.csv byte for byte; a restart with another gust is refused naming the checkpoint
+// and the key.
 TEST(FlightCommands, DisturbanceRestartEqualsAContinuousRunBitForBit) {
   auto body = [&](int wb, double v) {
     return "[case]\nname = \"g\"\n[flight]\ninsect = \"" + kInsect + "\"\nwingbeats = " + std::to_string(wb) +
@@ -164,7 +166,7 @@ TEST(FlightCommands, DisturbanceRestartEqualsAContinuousRunBitForBit) {
   for (const fs::path& d : {a, b, r}) fs::remove_all(d);
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + a.string()), 0);
   ASSERT_EQ(flapsim_cmd("run " + c2 + " --out " + b.string()), 0);
-  for (const char* f : {"history.csv", "disturbance.csv"}) std::ofstream(b / f, std::ios::app) << "40,1,2,3\n";
+  for (const char* f : {"history.csv", "disturbance.csv"}) fs::copy_file(a / f, b / f, fs::copy_options::overwrite_existing);
   ASSERT_EQ(flapsim_cmd("run " + c4 + " --out " + b.string() + " --restart " + b.string()), 0);
   for (const char* f : {"history.csv", "disturbance.csv"}) {
     const std::string ta = read_file(a / f), tb = read_file(b / f);

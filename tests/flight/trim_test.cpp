@@ -236,8 +236,10 @@ TEST(Trim, WarmStartMonodromyIsTheDirectMonodromy) {
 // from the trimmed hover, a weight 2 % heavier sinks the insect by w(T) - w0 = 0.02 gT at most
 // (free fall of the imbalance; the flow's heave damping can only take from it), and the damping
 // over one wingbeat takes less than a tenth for both insects (the heave mode's time constant is
-// many wingbeats; measured 2.2 % hawkmoth, 1.3 % dronefly). Unscaled, the two insects'
-// residuals differ by the ratio of their gT, nine; a scale off by a factor fails either bound.
+// many wingbeats; measured 2.2 % hawkmoth, 1.3 % dronefly); the mean sink over the wingbeat,
+// the drift component, likewise. Unscaled, the two insects' residuals differ by the ratio of
+// their gT, nine; a scale off by a factor fails either bound. (The pitch scales, m g T/I_yy, are
+// not checked here: a pure moment imbalance has no knob in the insect file.)
 TEST(Trim, ScaledResidualIsTheImbalanceAsAFractionOfTheWeight) {
   for (const std::string name : {"hawkmoth", "dronefly"}) {
     Insect ins = fixtures::insect(name);
@@ -252,5 +254,9 @@ TEST(Trim, ScaledResidualIsTheImbalanceAsAFractionOfTheWeight) {
     const double rw = (p.x1.v.z() - r.x0.v.z()) / sw;
     EXPECT_LE(rw, 0.02 * (1 + 1e-9)) << name;
     EXPECT_GT(rw, 0.02 * 0.9) << name;
+    // the mean sink over the wingbeat, ∫ εg t dt / T = εgT/2 at most: the drift's scale
+    const double rz = (p.x1.x.z() - r.x0.x.z()) / ins.T / residual_scale(ins)(5);
+    EXPECT_LE(rz, 0.02 * (1 + 1e-6)) << name;   // the trimmed orbit's own drift is 1e-10
+    EXPECT_GT(rz, 0.02 * 0.9) << name;
   }
 }
