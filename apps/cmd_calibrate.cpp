@@ -129,7 +129,7 @@ static Registration reg("calibrate", "Fit the quasi-steady coefficients to a tet
     cj["rms_fit_CX_CZ_Cm"] = Json::array(std::vector<double>(cal.rms_fit_comp.begin(), cal.rms_fit_comp.end()));
     cj["condition"] = cal.condition;
     j["calibration"] = cj;
-    j["trim"] = trim_json(tr);
+    j["trim"] = trim_json(tr, ti);
     Json kj = Json::object();
     kj["alpha_d_deg"] = k0.alpha_d / deg;
     kj["alpha_u_deg"] = k0.alpha_u / deg;

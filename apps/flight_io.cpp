@@ -23,8 +23,9 @@ const char kDisturbanceMagic[8] = {'F', 'L', 'A', 'P', 'D', 'S', 'T', '1'};
 
 // What defines the flight a checkpoint holds a state of: the time step, the mode, the insect
 // (mass, period, chord: another insect file differs) and the quasi-steady model's settings. Not
-// the kinematics: the checkpoint carries the (trimmed) angles it flew.
-run::ProblemParams flight_problem(const FlightCase& fc) {
+// the kinematics: the checkpoint carries the (trimmed) angles it flew. A disturbance run's also
+// holds its disturbance (a trim's, read by the gust runs started from it, does not).
+run::ProblemParams flight_problem(const FlightCase& fc, const char* magic) {
   const QuasiSteadyParams& q = fc.qs;
   run::ProblemParams pp{{"flight.steps_per_wingbeat", {double(fc.steps)}},
           {"flight.mode", {fc.tethered ? 1.0 : 0.0}},   // 1 tethered, 0 free
@@ -34,13 +35,6 @@ run::ProblemParams flight_problem(const FlightCase& fc) {
           {"aero (rotational, added_mass, c_rot, strips)", {double(q.rotational), double(q.added_mass), q.c_rot, double(q.strips)}},
           {"aero (added_mass_model kirchhoff, added_mass_scale, induced_inflow)",
            {double(q.kirchhoff), q.added_mass_scale, double(q.induced_inflow)}}};
-  return pp;
-}
-
-// A disturbance run's checkpoint also holds its disturbance (a trim's, read by the gust runs
-// started from it, does not).
-run::ProblemParams flight_problem(const FlightCase& fc, const char* magic) {
-  run::ProblemParams pp = flight_problem(fc);
   if (std::memcmp(magic, kDisturbanceMagic, 8) == 0) {
     const auto& t = disturbance_types();
     const double type = double(std::find(t.begin(), t.end(), fc.disturbance_type) - t.begin());
@@ -171,7 +165,6 @@ TrimResult read_trim_checkpoint(const std::filesystem::path& path, const FlightC
   r.residual = in.num();
   r.converged = in.num() != 0;
   r.periods = int(in.num());
-  r.scale = residual_scale(fc.insect);
   r.x0 = in.state();
   const std::size_t n = in.count(std::size_t(fc.steps) + 1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -284,7 +277,7 @@ Json reference_json(const Insect& ins) {
   return j;
 }
 
-Json trim_json(const TrimResult& r) {
+Json trim_json(const TrimResult& r, const Insect& ins) {
   Json j = Json::object();
   j["alpha_d_deg"] = r.kin.alpha_d / deg;
   j["alpha_u_deg"] = r.kin.alpha_u / deg;
@@ -301,7 +294,8 @@ Json trim_json(const TrimResult& r) {
     j["best_iteration"] = double(std::min_element(r.history.begin(), r.history.end()) - r.history.begin() + 1);
   // R_i divided by these (u0 w0 q0 theta0 drift_x drift_z mean_theta; U, U/c, rad): max |R| is a
   // fraction of the weight (docs/flight.md §6.1)
-  j["residual_scale"] = Json::array(std::vector<double>(r.scale.data(), r.scale.data() + 7));
+  const auto scale = residual_scale(ins);
+  j["residual_scale"] = Json::array(std::vector<double>(scale.data(), scale.data() + 7));
   j["wingbeats_flown"] = r.periods;
   if (!r.iterates.empty()) {   // a time-marching model's shooting: every iterate and its residual
     Json its = Json::Array{};
@@ -406,7 +400,7 @@ TrimResult run_trim(FlightSetup& s, const std::filesystem::path& out, Json& summ
     // Written converged or not (its converged flag says which): a flow trim costs wingbeats.
     if (s.aero->stateful()) write_trim_checkpoint(out / "checkpoint" / "trim.ckpt", s.fc, r);
   }
-  summary["trim"] = trim_json(r);
+  summary["trim"] = trim_json(r, s.fc.insect);
   if (!r.converged) {
     atomic_write(out / "summary.json", summary.dump() + "\n");
     std::ostringstream o;

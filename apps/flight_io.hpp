@@ -57,7 +57,7 @@ class FlightHistory {
 
 Json reference_json(const flight::Insect& ins);
 // trim {alpha_d_deg, alpha_u_deg, phi_mean_deg, u0, w0, q0, theta0, converged, iterations, residual, ...}
-Json trim_json(const flight::TrimResult& r);
+Json trim_json(const flight::TrimResult& r, const flight::Insect& ins);
 // floquet {states, multipliers [[re, im]], monodromy}
 Json floquet_json(const flight::TrimResult& r, double T);
 Json derivatives_json(const flight::StabilityResult& s);

@@ -21,6 +21,10 @@ namespace flapsim::app {
 
 static_assert(flight::kMaxFlightSteps == run::kMaxCheckpointSteps, "a flight run's steps must fit its checkpoint");
 
+// A free or tethered run's checkpoint payload: the trimmed α_d, α_u, φ̄, the held state (13
+// doubles), then Simulator::save.
+constexpr std::size_t kFreeHeadBytes = (3 + 13) * sizeof(double);
+
 using namespace flight;
 
 int run_flight(Case& c, const RunOptions& opt) {
@@ -82,7 +86,7 @@ int run_flight(Case& c, const RunOptions& opt) {
     }
 
     if (!restored.empty()) {   // rows the stopped run wrote after its checkpoint go
-      const double tk = disturbed ? disturbance_checkpoint_time(restored) : Simulator::saved_time(restored, (3 + 13) * sizeof(double));
+      const double tk = disturbed ? disturbance_checkpoint_time(restored) : Simulator::saved_time(restored, kFreeHeadBytes);
       if (!std::isfinite(tk)) throw InputError(from.string(), "", "a complete flight checkpoint of this case", "no time in it");
       for (const char* f : {"history.csv", "disturbance.csv"}) run::trim_history(out / f, tk);
     }

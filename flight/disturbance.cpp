@@ -29,12 +29,26 @@ State8 disturbance_delta(const std::string& type, double a) {
   return d;
 }
 
-// A checkpoint state: origin (the simulator's time at the end of the ramp), free steps flown,
-// then Simulator::save.
-double disturbance_checkpoint_time(const std::string& state) {
+namespace {
+// A checkpoint state's head: the simulator's time at the end of the ramp (the sink's t = 0) and
+// the free steps flown; Simulator::save follows. NaN and −1 when the state is shorter.
+struct Head {
   double origin = std::numeric_limits<double>::quiet_NaN();
-  if (state.size() >= 16) std::memcpy(&origin, state.data(), 8);
-  return Simulator::saved_time(state, 16) - origin;
+  long n = -1;
+};
+constexpr std::size_t kHeadBytes = sizeof(double) + sizeof(long);
+Head read_head(const std::string& state) {
+  Head h;
+  if (state.size() >= kHeadBytes) {
+    std::memcpy(&h.origin, state.data(), sizeof h.origin);
+    std::memcpy(&h.n, state.data() + sizeof h.origin, sizeof h.n);
+  }
+  return h;
+}
+}  // namespace
+
+double disturbance_checkpoint_time(const std::string& state) {
+  return Simulator::saved_time(state, kHeadBytes) - read_head(state).origin;
 }
 
 DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimOptions& o, int steps,
@@ -48,10 +62,12 @@ DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimO
   double origin = 0;   // the simulator's time at the end of the ramp: the sink's t = 0
   long n = 0;          // free steps flown
   if (ck && ck->resume) {
+    const Head h = read_head(*ck->resume);
+    if (!std::isfinite(h.origin) || h.n < 0) throw RunError("disturbance checkpoint: a truncated or corrupt head");
+    origin = h.origin;
+    n = h.n;
     std::istringstream in(*ck->resume, std::ios::binary);
-    in.read(reinterpret_cast<char*>(&origin), sizeof origin);
-    in.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!in || !std::isfinite(origin) || n < 0) throw RunError("disturbance checkpoint: a truncated or corrupt head");
+    in.seekg(std::streamoff(kHeadBytes));
     try {
       sim.restore(in);
     } catch (const RunError& e) {

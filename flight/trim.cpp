@@ -258,7 +258,6 @@ TrimResult trim_warm(Insect& ins, AeroModel& aero, const SimOptions& o, int step
   hold.v.setZero();
   hold.w.setZero();
   TrimResult out;
-  out.scale = residual_scale(ins);
   out.warm = spin_up(ins, aero, o, steps, hold, to.spin_up, nr);
   double flown = to.spin_up - double(nr) / steps;   // the spin-up stops where the first ramp begins
   Vec7 zp = Vec7::Zero(), rp = Vec7::Zero(), zb = z, rb = Vec7::Zero();
@@ -350,7 +349,6 @@ TrimResult trim(Insect& ins, AeroModel& aero, const SimOptions& o, int steps, co
   if (to.seeded) z.head<4>() << to.seed.v.x(), to.seed.v.z(), to.seed.w.y(), euler_angles(to.seed.q).pitch;
   Vec7 r = sh.residual(z);
   TrimResult out;
-  out.scale = residual_scale(ins);
   Mat7 J;
   bool fresh = false, have_J = false;   // the Jacobian is built when the first step needs it
   for (int it = 0; it < to.max_iterations; ++it) {

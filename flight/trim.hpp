@@ -96,8 +96,7 @@ struct TrimResult {
   bool converged = false;
   int iterations = 0;           // Newton/Broyden iterations
   int periods = 0;              // wingbeats flown in all
-  double residual = 0;          // max |R_i| at the end (R scaled by `scale`)
-  Eigen::Matrix<double, 7, 1> scale = Eigen::Matrix<double, 7, 1>::Ones();   // residual_scale(ins)
+  double residual = 0;          // max |R_i| at the end (R scaled by residual_scale)
   std::vector<double> history;  // max |R_i| per iteration
   Period orbit;                 // the trimmed wingbeat, recorded
   Eigen::MatrixXd monodromy;    // ∂X(T)/∂X(0), X = (u, v, w, p, q, r, φ, θ)

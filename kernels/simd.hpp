@@ -71,14 +71,14 @@ inline void simd_for(std::size_t n, F&& body) {
   for (; i < n; ++i) body(0.0, i);
 }
 
+// round_up(n, W) of the build's SIMD width: the entries simd_for_padded touches.
+inline constexpr std::size_t padded_count(std::size_t n) { return (n + simd_width - 1) / simd_width * simd_width; }
+
 // Runs body(V{}, i) over i in [0, round_up(n, W)) in full SIMD batches: no scalar tail, whose
 // per-node cost is that of a whole batch (a 62-node line: 7 batches and 6 scalar passes). The
 // caller guarantees that every array the body reads or writes holds round_up(n, W) entries from
 // its start and that nothing reads the extra lanes' results (line buffers with slack; field
 // reads that run into the ghosts and padding of the line). The scalar twin runs over n.
-// round_up(n, W) of the build's SIMD width: the entries simd_for_padded touches.
-inline constexpr std::size_t padded_count(std::size_t n) { return (n + simd_width - 1) / simd_width * simd_width; }
-
 template <class Arch, class F>
 inline void simd_for_padded(std::size_t n, F&& body) {
   if constexpr (std::is_same_v<Arch, scalar>) {
