@@ -64,7 +64,7 @@ int run_flight(Case& c, const RunOptions& opt) {
   // so with the diagnostic; the last periodic checkpoint is kept for a restart.
   auto failed = [&](const std::exception& e) {
     Json res = Json::object();
-    res["status"] = std::string(e.what()).find("diverged") != std::string::npos ? "diverged" : "failed";
+    res["status"] = dynamic_cast<const DivergedError*>(&e) ? "diverged" : "failed";
     res["error"] = std::string(e.what());
     j["results"] = res;
     j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

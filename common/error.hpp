@@ -26,4 +26,10 @@ struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A solution that blew up (non-finite or runaway residual): the message names block, cell and
+// variable. Drivers report it as results.status = "diverged" and keep their last checkpoint.
+struct DivergedError : RunError {
+  using RunError::RunError;
+};
+
 }  // namespace flapsim

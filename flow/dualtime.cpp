@@ -107,7 +107,7 @@ void DualTimeSolver::check_divergence(const PseudoReport& rep, const std::string
     std::ostringstream o;
     o << "diverged at " << where << ": " << worst_residual() << ", RMS momentum residual " << rep.res
       << " (started at " << rep.res0 << ")";
-    throw RunError(o.str());
+    throw DivergedError(o.str());
   }
 }
 
@@ -220,7 +220,7 @@ void DualTimeSolver::check_finite(const std::string& where) const {
   std::ostringstream o;
   o << "diverged at " << where << ": block " << at.b->name << ", cell (" << at.i << ", " << at.j << ", " << at.k
     << "), variable " << var_names[at.c] << " = " << at.b->q[at.c][at.b->L.at(at.i, at.j, at.k)];
-  throw RunError(o.str());
+  throw DivergedError(o.str());
 }
 
 }  // namespace flapsim::flow

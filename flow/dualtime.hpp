@@ -170,7 +170,7 @@ class DualTimeSolver {
   // pc.method = newton_krylov (flow/newton_krylov.cpp).
   PseudoReport converge_newton(const TimeTerm& tt, const PseudoControl& pc, const PseudoCallback& on_iter,
                                const std::string& where, double res0);
-  // Throws RunError (diverged at `where`) for a non-finite or blown-up residual.
+  // Throws DivergedError (diverged at `where`) for a non-finite or blown-up residual.
   void check_divergence(const PseudoReport& rep, const std::string& where) const;
   // After iteration `it` of either method: the divergence check, the stopping rule into
   // rep.converged, the callback; true stops the loop.

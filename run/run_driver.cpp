@@ -32,7 +32,7 @@ class Driver {
       if (spec_.steady) iterate();
       else march();
     } catch (const RunError& e) {   // the last good checkpoint stays as it was
-      status_ = "diverged";
+      status_ = dynamic_cast<const DivergedError*>(&e) ? "diverged" : "failed";
       results()["error"] = e.what();
       write_summary();
       throw;
