@@ -35,6 +35,7 @@ run::ProblemParams flight_problem(const FlightCase& fc, const char* magic) {
           {"aero (rotational, added_mass, c_rot, strips)", {double(q.rotational), double(q.added_mass), q.c_rot, double(q.strips)}},
           {"aero (added_mass_model kirchhoff, added_mass_scale, induced_inflow)",
            {double(q.kirchhoff), q.added_mass_scale, double(q.induced_inflow)}}};
+  if (fc.start_ramp > 0) pp.push_back({"flight.start_ramp", {fc.start_ramp}});   // absent: the checkpoints before the key
   if (std::memcmp(magic, kDisturbanceMagic, 8) == 0) {
     const auto& t = disturbance_types();
     const double type = double(std::find(t.begin(), t.end(), fc.disturbance_type) - t.begin());
@@ -383,6 +384,8 @@ Json linear_json(const LinearSystem& s, double T) {
 }
 
 TrimResult run_trim(FlightSetup& s, const std::filesystem::path& out, Json& summary) {
+  if (s.fc.start_ramp > 0)   // the shooting flies whole periodic wingbeats from t = 0
+    s.c.root().sub("flight").fail("start_ramp", "0 for a trim (the shooting flies whole periodic wingbeats from t = 0)", std::to_string(s.fc.start_ramp));
   TrimOptions to = s.fc.trim;
   if (!s.fc.start_trim) {   // start = "initial": shoot from the case's state (a trimmed.toml converges at once)
     to.seeded = true;

@@ -114,6 +114,11 @@ FlightCase read_flight_case(const Case& c) {
   t.alpha_u = k.get("alpha_u_deg", t.alpha_u / deg) * deg;
   t.phi_mean = k.get("phi_mean_deg", t.phi_mean / deg) * deg;
   ins.set_trim_params(t);
+  // A run from t = 0 (tethered, or free from [initial]) may start the wings from rest smoothly:
+  // the impulsive start's load spike is a singularity no time step resolves (docs/flight.md §4.4).
+  fc.start_ramp = f.get("start_ramp", 0.0);
+  if (!(fc.start_ramp >= 0 && fc.start_ramp <= 100)) f.fail("start_ramp", "0 to 100 wingbeats over which the wings start from rest");
+  ins.set_start_ramp(fc.start_ramp * ins.T);
 
   const Section i = root.sub("initial");
   fc.initial.v = Vec3(i.get("u", 0.0), i.get("v", 0.0), i.get("w", 0.0));
@@ -148,6 +153,9 @@ FlightCase read_flight_case(const Case& c) {
     if (fc.dist.ramp < 0 || fc.dist.ramp >= 1) d.fail("ramp", "a ramp of 0 to 1 wingbeat (fraction of T)");
     fc.linear = d.get("linear", true);
   }
+  if (fc.start_ramp > 0 && ((!fc.tethered && fc.start_trim) || fc.disturbance))
+    f.fail("start_ramp", "0 for a run from the trimmed orbit (flight.start = \"initial\" or flight.mode = \"tethered\" start the wings at t = 0)",
+           std::to_string(fc.start_ramp));
   fc.dist.wingbeats = fc.wingbeats;
   return fc;
 }

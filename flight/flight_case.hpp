@@ -27,6 +27,7 @@ struct FlightCase {
   bool tethered = false;
   bool start_trim = true;           // start = "trim": shoot for the periodic hover first
   BodyState initial;                // start = "initial"
+  double start_ramp = 0;            // the wings' start from rest over this fraction of T (0: impulsive)
   double wingbeats = 10;
   int steps = 200;                  // per wingbeat
   SimOptions sim;

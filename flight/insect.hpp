@@ -53,7 +53,9 @@ struct Wing {
   Planform plan;
   double beta = 0;         // stroke-plane angle (rad), > 0 front of the plane lower
   std::shared_ptr<AngleLaw> law;
-  WingPose pose(double t) const { return wing_pose(law->at(t), beta, left); }
+  double start_ramp = 0;   // t_r (c/U) of the start from rest (ramp_from_rest); 0: impulsive
+  StrokeAngles angles(double t) const { return ramp_from_rest(*law, t, start_ramp); }
+  WingPose pose(double t) const { return wing_pose(angles(t), beta, left); }
 };
 
 // Copies share their angle laws (set_trim_params on a copy changes the original's wings too):
@@ -74,6 +76,11 @@ struct Insect {
   struct Trim { double alpha_d, alpha_u, phi_mean; };   // rad
   Trim trim_params() const;
   void set_trim_params(const Trim& k);
+  // Every wing starts from rest over t_r (c/U; flight.start_ramp), 0 for an impulsive start.
+  void set_start_ramp(double t_r) {
+    for (auto& w : wings) w.start_ramp = t_r;
+  }
+  double start_ramp() const { return wings.empty() ? 0 : wings.front().start_ramp; }
 };
 
 // Reads an insect file; InputError names file and key (unknown keys, non-positive-definite

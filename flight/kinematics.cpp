@@ -11,6 +11,23 @@ static double wrap01(double x) {
 }
 
 // ---------------------------------------------------------------------------------------------
+StrokeAngles ramp_from_rest(const AngleLaw& law, double t, double t_r) {
+  const StrokeAngles a = law.at(t);
+  if (!(t < t_r) || t < 0) return a;
+  const double s = t / t_r;
+  const double w = s * s * s * (10 - 15 * s + 6 * s * s);
+  const double dw = 30 * s * s * (1 - s) * (1 - s) / t_r;
+  const double ddw = 60 * s * (1 - s) * (1 - 2 * s) / (t_r * t_r);
+  const StrokeAngles a0 = law.at(0);
+  // X = X0 + w ΔX: Ẋ = ẇ ΔX + w Ẋ_law, Ẍ = ẅ ΔX + 2ẇ Ẋ_law + w Ẍ_law.
+  auto blend = [&](const Angle& x, const Angle& x0) {
+    const double dx = x.v - x0.v;
+    return Angle{x0.v + w * dx, dw * dx + w * x.d, ddw * dx + 2 * dw * x.d + w * x.dd};
+  };
+  return {blend(a.phi, a0.phi), blend(a.theta, a0.theta), blend(a.psi, a0.psi)};
+}
+
+// ---------------------------------------------------------------------------------------------
 StrokeAngles LiangSunLaw::at(double t) const {
   const double T = p_.T, w = 2 * kPi / T;
   const double tp = t + p_.phase * T;

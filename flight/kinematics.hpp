@@ -93,6 +93,12 @@ class TableLaw : public AngleLaw {
   Spline s_[3];
 };
 
+// The wings' start from rest (flight.start_ramp, docs/flight.md §4.4): over 0 <= t < t_r every
+// angle goes from its value at t = 0 to the law's, X = X(0) + w(s) (X(t) - X(0)), s = t/t_r,
+// w = s³(10 - 15 s + 6 s²): rate and acceleration zero at t = 0 and continuous at t_r. The law's
+// own angles at t >= t_r or for t_r = 0 (an impulsive start).
+StrokeAngles ramp_from_rest(const AngleLaw& law, double t, double t_r);
+
 // Wing frame relative to the body at one time.
 struct WingPose {
   Mat3 C;        // wing -> body (columns: x_w span, y_w normal, z_w chord to TE)

@@ -89,6 +89,48 @@ TEST(FlightCommands, BadInputExitsTwoNamingTheKey) {
   EXPECT_NE(err.find("disturbance.type"), std::string::npos) << err;
 }
 
+// flight.start_ramp starts the wings from rest: the first row of a free run from [initial] has no
+// aerodynamic load (the quasi-steady model's loads come from the wings' rates and accelerations,
+// zero at t = 0) where the impulsive start has the mid-flip rotation's; the ramp is refused where
+// the wings do not start at t = 0 (a run from the trim, a disturbance, a trim) and outside [0, 100].
+TEST(FlightCommands, StartRampStartsTheWingsFromRestAndIsRefusedWhereTheyDoNotStartAtZero) {
+  auto body = [&](const std::string& flight, const std::string& more = "") {
+    return "[case]\nname = \"ramp\"\n[flight]\ninsect = \"" + kInsect + "\"\nwingbeats = 0.5\nsteps_per_wingbeat = 40\n" + flight +
+           "[aero]\nmodel = \"quasi-steady\"\n" + more;
+  };
+  auto first_loads = [&](const std::string& c, const fs::path& out) {
+    EXPECT_EQ(flapsim_cmd("run " + c + " --out " + out.string()), 0);
+    std::istringstream h(read_file(out / "history.csv"));
+    std::string head, row;
+    std::getline(h, head);
+    std::getline(h, row);
+    std::vector<double> v;
+    for (std::size_t at = 0; at < row.size();) {
+      std::size_t e = row.find(',', at);
+      if (e == std::string::npos) e = row.size();
+      v.push_back(std::stod(row.substr(at, e - at)));
+      at = e + 1;
+    }
+    return std::vector<double>(v.begin() + 16, v.begin() + 22);   // CX ... Cn
+  };
+  const auto ramped = first_loads(write_case("ramp.toml", body("start = \"initial\"\nstart_ramp = 0.25\n")), kOut / "ramp");
+  const auto impulsive = first_loads(write_case("noramp.toml", body("start = \"initial\"\n")), kOut / "noramp");
+  double big = 0;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(ramped[std::size_t(i)], 0.0, 1e-12) << i;
+    big = std::max(big, std::abs(impulsive[std::size_t(i)]));
+  }
+  EXPECT_GT(big, 0.1);
+  for (auto [cmd, c] : {std::pair{"run", body("start_ramp = 0.25\n")},
+                        {"run", body("start = \"initial\"\nstart_ramp = -1\n")},
+                        {"run", body("start = \"initial\"\nstart_ramp = 0.25\n", "[disturbance]\ntype = \"lateral\"\n")},
+                        {"trim", body("start = \"initial\"\nstart_ramp = 0.25\n")}}) {
+    std::string err;
+    EXPECT_EQ(flapsim_cmd(std::string(cmd) + " " + write_case("ramp-bad.toml", c) + " --out " + (kOut / "ramp-bad").string(), &err), 2) << c;
+    EXPECT_NE(err.find("flight.start_ramp"), std::string::npos) << err;
+  }
+}
+
 // flight.steps_per_wingbeat = 2e9 trimmed for ever without a line of output: now bounded.
 TEST(FlightCommands, StepsPerWingbeatOutsideItsRangeExitsTwoNamingTheKeyAndTheRange) {
   for (const char* n : {"2000000000", "100001", "0"}) {
@@ -209,4 +251,7 @@ TEST(FlightCommands, DamagedOrOtherProblemCheckpointExitsTwoNamingTheFile) {
   restart(good, write_case("damaged-dt.toml", body(120)), "flight.steps_per_wingbeat");
   restart(good, write_case("damaged-cl.toml", body(100, "cl = [0.3, 1.58, 2.13, 7.2]\n")), "aero.cl");
   restart(good, write_case("damaged-am.toml", body(100, "added_mass_model = \"normal-only\"\n")), "added_mass_model");
+  std::string ramped = body(100);
+  ramped.replace(ramped.find("integrator"), 0, "start_ramp = 0.2\n");
+  restart(good, write_case("damaged-ramp.toml", ramped), "flight.start_ramp");
 }

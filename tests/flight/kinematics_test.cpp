@@ -93,6 +93,42 @@ TEST(WingPose, AnalyticAngularVelocityAndAccelerationMatchFiniteDifferences) {
   check_pose_derivatives(f, -0.3);
 }
 
+// The start from rest (flight.start_ramp): at t = 0 the law's pose with zero rate and
+// acceleration; inside the ramp the rates are the derivatives of the blended angles (6th-order
+// differences, tolerance as above); value, rate and acceleration continuous at t_r, the law's
+// own angles after it.
+TEST(RampFromRest, StartsAtRestWithConsistentRatesAndJoinsTheLawSmoothly) {
+  LiangSunLaw law(ls_params());
+  const double tr = 0.3 * law.period(), h = 1e-3;
+  const StrokeAngles a0 = ramp_from_rest(law, 0, tr), l0 = law.at(0);
+  for (auto [a, l] : {std::pair{a0.phi, l0.phi}, {a0.theta, l0.theta}, {a0.psi, l0.psi}}) {
+    EXPECT_EQ(a.v, l.v);
+    EXPECT_EQ(a.d, 0.0);
+    EXPECT_EQ(a.dd, 0.0);
+  }
+  EXPECT_GT(std::abs(l0.psi.d), 1.0);   // the law itself starts mid-flip, at its fastest rotation
+  auto get = [](const StrokeAngles& a, int k) { return k == 0 ? a.phi : k == 1 ? a.theta : a.psi; };
+  for (int i = 1; i < 10; ++i) {
+    const double t = (i + 0.13) / 10 * tr;
+    for (int k = 0; k < 3; ++k) {
+      const Angle a = get(ramp_from_rest(law, t, tr), k);
+      const double d = d6([&](double s) { return get(ramp_from_rest(law, s, tr), k).v; }, t, h);
+      const double dd = d6([&](double s) { return get(ramp_from_rest(law, s, tr), k).d; }, t, h);
+      EXPECT_NEAR(a.d, d, 1e-8 * (1 + std::abs(a.d))) << "t=" << t << " angle " << k;
+      EXPECT_NEAR(a.dd, dd, 1e-8 * (1 + std::abs(a.dd))) << "t=" << t << " angle " << k;
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Angle l = get(ramp_from_rest(law, tr - 1e-9, tr), k), r = get(ramp_from_rest(law, tr + 1e-9, tr), k);
+    EXPECT_NEAR(l.v, r.v, 1e-8);
+    EXPECT_NEAR(l.d, r.d, 1e-7);
+    EXPECT_NEAR(l.dd, r.dd, 1e-6);
+    const Angle after = get(ramp_from_rest(law, 1.7 * tr, tr), k), own = get(law.at(1.7 * tr), k);
+    EXPECT_EQ(after.v, own.v);
+    EXPECT_EQ(after.d, own.d);
+  }
+}
+
 TEST(WingPose, LeftWingIsTheMirrorImage) {
   LiangSunLaw law(ls_params());
   auto a = law.at(1.3);
