@@ -42,6 +42,7 @@ CfdAero::CfdAero(Case& c, int threads, const flight::Insect* kinematics) : path_
   hc_ = read_hover_case(c, &body, kinematics);
   hc_.setup.threads = threads;
   s_ = std::make_unique<graph::MultiBlockSolver>(std::move(hc_.setup));
+  if (hc_.pc.monitor_tol > 0) hc_.pc.monitor = load_monitor(*s_, hc_);
   committed_ = std::make_unique<Levels>();
 }
 

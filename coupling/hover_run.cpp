@@ -196,6 +196,11 @@ HoverCase read_hover_case(Case& c, const BodyMotion* body, const flight::Insect*
   ctl.set_time_step(fc.insect.T / double(hc.steps_per_wingbeat));   // and β by the rule unless flow.beta is given
   static_cast<run::RunControls&>(hc) = ctl;
   hc.steady = false;
+  // The loads' stopping rule (docs/numerics.md "Stopping on the loads"): a fraction of the weight.
+  hc.pc.monitor_tol = root.sub("solver").get("load_tolerance", 0.0);
+  if (!(hc.pc.monitor_tol >= 0 && hc.pc.monitor_tol < 1))
+    root.sub("solver").fail("load_tolerance", "0 (off) or a change of the loads still to come below 1 (a fraction of the weight)",
+                            std::to_string(hc.pc.monitor_tol));
   hc.steps = hc.wingbeats * hc.steps_per_wingbeat;
   Section out = root.sub("output");
   for (double p : out.get("field_phases", std::vector<double>{})) {   // t/T within a wingbeat
@@ -267,6 +272,7 @@ int run_hover(HoverCase hc, const run::RunSetup& setup) {
   so.observers.push_back(std::make_unique<HoverLoads>(*so.system, hc));   // checkpoint sums: the wingbeat means
   run::RunSpec spec;
   static_cast<run::RunControls&>(spec) = hc;
+  if (spec.pc.monitor_tol > 0) spec.pc.monitor = load_monitor(*so.system, hc);
   spec.case_name = hc.name;
   spec.kind = "hover";
   return run::drive(*so.system, so.observers, spec, setup);

@@ -7,10 +7,12 @@
 // wingbeat: means, the balance over the weight, the specific power) and how much the last
 // wingbeat differs from the one before; fields at the case's phases; checkpoints, Ctrl-C and
 // --restart as every run.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "common/case.hpp"
+#include "coupling/insect_loads.hpp"
 #include "coupling/insect_motion.hpp"
 #include "graph/multiblock.hpp"
 #include "run/flow_case.hpp"
@@ -26,6 +28,24 @@ struct HoverCase : run::RunControls {
   long steps_per_wingbeat = 0;
   long wingbeats = 0;
 };
+
+// The monitor of solver.load_tolerance (flow::PseudoControl::monitor): the wings' total force
+// and moment about the body origin over the weight (F/W, M/(W c), body axes) at the solver's
+// current iterate. Solver: run::System or graph::MultiBlockSolver (blocks(), time(), params()).
+template <class Solver>
+std::function<std::vector<double>()> load_monitor(Solver& s, const HoverCase& hc) {
+  const flight::Insect& ins = hc.motion->insect();
+  const double S = ins.ref.S / (ins.ref.c * ins.ref.c), weight = ins.mass() * ins.g;
+  return [&s, wing_of = hc.wing_of, motion = hc.motion, nw = ins.wings.size(), S, weight] {
+    const flight::Load L = wing_loads(s.blocks(), wing_of, nw, motion->body(s.time()), s.params().re, S).loads.total();
+    std::vector<double> m(6);
+    for (int k = 0; k < 3; ++k) {
+      m[std::size_t(k)] = L.F(k) / weight;
+      m[std::size_t(3 + k)] = L.M(k) / weight;
+    }
+    return m;
+  };
+}
 
 // A flight case whose aerodynamic model is the flow solver.
 bool is_cfd_flight_case(const Case& c);

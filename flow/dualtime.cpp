@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -111,9 +112,26 @@ void DualTimeSolver::check_divergence(const PseudoReport& rep, const std::string
   }
 }
 
+double MonitorTrack::update(const std::vector<double>& m) {
+  if (last.size() == m.size()) {
+    double dk = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) dk = std::max(dk, std::fabs(m[i] - last[i]));
+    changes.push_back(dk);
+  }
+  last = m;
+  const std::size_t n = changes.size();
+  if (n < std::size_t(2 * W)) return std::numeric_limits<double>::infinity();
+  auto envelope = [&](std::size_t end) { return *std::max_element(changes.begin() + long(end - W), changes.begin() + long(end)); };
+  const double e = envelope(n), e_before = envelope(n - W);
+  if (e == 0) return 0;
+  const double rho = std::pow(e / e_before, 1.0 / W);
+  return rho < 1 ? e * rho / (1 - rho) : std::numeric_limits<double>::infinity();
+}
+
 bool DualTimeSolver::iteration_done(int it, PseudoReport& rep, const PseudoControl& pc, const PseudoCallback& on_iter,
-                                    const std::string& where) const {
+                                    const std::string& where, MonitorTrack& mt) const {
   check_divergence(rep, where);
+  if (pc.monitor_tol > 0 && pc.monitor) rep.monitor_change = mt.update(pc.monitor());
   rep.converged = stopping_rule_met(pc, it, rep);
   if (on_iter && !on_iter(it, rep)) return true;
   return rep.converged;
@@ -125,6 +143,7 @@ PseudoReport DualTimeSolver::converge(const TimeTerm& tt, const PseudoControl& p
   PseudoReport rep;
   const double np = std::max(1.0, field_points(system_blocks()));
   auto at = [&] { return where + ", pseudo-iteration " + std::to_string(rep.iterations); };
+  MonitorTrack mt;
   for (int it = 1; it <= pc.max_iterations; ++it) {
     kernels::ResNorms r = pseudo_iteration(tt);
     rep.iterations = it;
@@ -133,7 +152,7 @@ PseudoReport DualTimeSolver::converge(const TimeTerm& tt, const PseudoControl& p
     rep.evaluations = rep.preconditioner = it;
     rep.cfl = prm_.cfl;
     if (it == 1) rep.res0 = res0 > 0 ? res0 : rep.res;
-    if (iteration_done(it, rep, pc, on_iter, at())) break;
+    if (iteration_done(it, rep, pc, on_iter, at(), mt)) break;
   }
   check_finite(at());
   return rep;

@@ -38,6 +38,13 @@ struct PseudoControl {
   double tol_div = 1e-3;       // max |∇·u| at convergence
   PseudoMethod method = PseudoMethod::pseudo_time;
   NewtonKrylovControl nk;
+  // A second stopping rule, on what the run is for (an insect's loads over its weight:
+  // solver.load_tolerance, docs/numerics.md "Stopping on the loads"): monitor() gives the
+  // quantities after every iteration, and the step is done once the change still to come in each,
+  // extrapolated from its last changes as a geometric series (MonitorTrack), is below monitor_tol.
+  // 0 or no monitor: off.
+  std::function<std::vector<double>()> monitor;
+  double monitor_tol = 0;
 };
 
 struct PseudoReport {
@@ -49,6 +56,20 @@ struct PseudoReport {
   // and the pseudo-time CFL of the last Newton step.
   long evaluations = 0, preconditioner = 0, linear = 0;
   double cfl = 0;
+  double monitor_change = 0;   // the monitor's extrapolated remaining change (0: no monitor)
+};
+
+// The monitor rule's memory over one step's iterations. With d_k = max_i |m_i^k − m_i^(k−1)|, its
+// envelope e_k = max(d_(k−W+1) … d_k) over W = 6 iterations and the contraction
+// ρ = (e_k/e_(k−W))^(1/W), the change still to come is estimated as e_k ρ/(1 − ρ): for a
+// geometric series it is the tail from W − 1 iterations back (conservative by ρ^(1−W)), and a dip
+// of one change does not fake convergence. Infinite until 2W changes are known, or while ρ >= 1.
+// docs/numerics.md "Stopping on the loads" gives its measured accuracy on the hover.
+struct MonitorTrack {
+  static constexpr int W = 6;
+  std::vector<double> last;      // the previous values
+  std::vector<double> changes;   // d_1 … d_k
+  double update(const std::vector<double>& m);
 };
 
 // β of a dual-time run whose case sets none (docs/numerics.md, "Choice of β"), in the case's
@@ -66,7 +87,9 @@ inline double unsteady_beta(double dt, double cfl) {
 
 // The stopping rule after pseudo-iteration (or Newton step) `it` (docs/numerics.md "Dual time").
 inline bool stopping_rule_met(const PseudoControl& pc, int it, const PseudoReport& r) {
-  return it >= pc.min_iterations && r.res <= pc.tolerance * r.res0 && r.div <= pc.tol_div;
+  if (it < pc.min_iterations) return false;
+  if (r.res <= pc.tolerance * r.res0 && r.div <= pc.tol_div) return true;
+  return pc.monitor_tol > 0 && pc.monitor && r.monitor_change < pc.monitor_tol;
 }
 
 // One solved node's residual after a pseudo-iteration, for locating a convergence floor
@@ -174,7 +197,9 @@ class DualTimeSolver {
   void check_divergence(const PseudoReport& rep, const std::string& where) const;
   // After iteration `it` of either method: the divergence check, the stopping rule into
   // rep.converged, the callback; true stops the loop.
-  bool iteration_done(int it, PseudoReport& rep, const PseudoControl& pc, const PseudoCallback& on_iter, const std::string& where) const;
+  // mt: the monitor's memory over this step (updated here when pc has a monitor).
+  bool iteration_done(int it, PseudoReport& rep, const PseudoControl& pc, const PseudoCallback& on_iter, const std::string& where,
+                      MonitorTrack& mt) const;
 };
 
 }  // namespace flapsim::flow

@@ -276,6 +276,7 @@ PseudoReport DualTimeSolver::converge_newton(const TimeTerm& tt, const PseudoCon
   aligned_vector w(n), x(n);
   std::vector<aligned_vector> V(std::size_t(m + 1), aligned_vector(n)), Z(static_cast<std::size_t>(m), aligned_vector(n));
   PseudoReport rep;
+  MonitorTrack mt;
   auto dot = [&](const aligned_vector& a, const aligned_vector& b) { return nw.dot(a, b); };
   auto at = [&] { return where + ", Newton step " + std::to_string(rep.iterations); };
   auto evaluate = [&] {
@@ -369,7 +370,7 @@ PseudoReport DualTimeSolver::converge_newton(const TimeTerm& tt, const PseudoCon
         continue;
       }
     }
-    if (iteration_done(it, rep, pc, on_iter, at())) break;
+    if (iteration_done(it, rep, pc, on_iter, at(), mt)) break;
   }
   check_finite(at());
   return rep;

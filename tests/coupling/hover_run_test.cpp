@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 
 #include "common/error.hpp"
@@ -184,6 +185,59 @@ TEST(HoverRun, RestartWithOtherKinematicsIsRefusedAndWithMoreWingbeatsContinues)
   const Json s = Json::parse(read_file(more.out / "summary.json"));
   EXPECT_EQ(s.at_path("results.wingbeats[0].steps")->number(), 2);   // the checkpoint's step and this run's
   EXPECT_EQ(s.at_path("inputs.flight.wingbeats")->number(), 4);
+}
+
+// solver.load_tolerance stops a step once the loads' change still to come (MonitorTrack's
+// estimate) is below that fraction of the weight: on the first step of the g1 hover (from rest;
+// the RMS rule is not met in 60 iterations) a loose tolerance stops early, a tighter one later
+// and closer to the loads after 60 iterations. (The estimate is a signal, not a bound: docs/numerics.md
+// "Stopping on the loads" measures it.) A tolerance outside [0, 1) is bad input naming the key.
+TEST(HoverRun, LoadToleranceStopsTheStepWhenTheLoadsHaveConverged) {
+  auto run = [&](const std::string& name, const std::string& solver) {
+    std::string s = hover_g1();
+    s.replace(s.find("max_iterations = 20"), 19, solver);
+    Case c = Case::from_string(s, (fs::path(FLAPSIM_SOURCE_DIR) / "cases/hawkmoth/hover-g1.toml").string());
+    HoverCase hc = read_hover_case(c);
+    hc.steps = 1;
+    hc.fields_at.clear();
+    hc.fields_cycle = 0;
+    run::RunSetup r = tests::test_run(name, 2);
+    EXPECT_EQ(run_hover(hc, r), 0);
+    const Json sum = Json::parse(read_file(r.out / "summary.json"));
+    const double weight = sum.at_path("results.weight_coefficient")->number();
+    std::istringstream h(read_file(r.out / "history.csv"));
+    std::string head, row;
+    std::getline(h, head);
+    std::getline(h, row);
+    auto column = [&](const std::string& name) {
+      std::istringstream hs(head), rs(row);
+      std::string hn, rv;
+      while (std::getline(hs, hn, ',') && std::getline(rs, rv, ','))
+        if (hn.rfind(name + " ", 0) == 0 || hn == name) return std::stod(rv);
+      ADD_FAILURE() << "no column " << name;
+      return 0.0;
+    };
+    std::vector<double> v{column("pseudo_iterations")};
+    for (const char* k : {"CX", "CY", "CZ", "Cl", "Cm", "Cn"}) v.push_back(column(k) / weight);
+    return v;
+  };
+  const auto full = run("hover-load-full", "max_iterations = 60\nmin_iterations = 60");
+  auto distance = [&](const std::vector<double>& v) {
+    double worst = 0;
+    for (std::size_t k = 1; k < 7; ++k) worst = std::max(worst, std::abs(v[k] - full[k]));
+    return worst;
+  };
+  const auto loose = run("hover-load-loose", "max_iterations = 60\nload_tolerance = 0.02");
+  const auto tight = run("hover-load-tight", "max_iterations = 60\nload_tolerance = 0.002");
+  std::printf("load tolerance 0.02: %g iterations, %.3e W from 60 iterations; 0.002: %g iterations, %.3e W\n", loose[0],
+              distance(loose), tight[0], distance(tight));
+  EXPECT_EQ(full[0], 60);
+  EXPECT_LT(loose[0], tight[0]);
+  EXPECT_LT(tight[0], 60);
+  EXPECT_LT(distance(tight), distance(loose));
+  std::string s = hover_g1();
+  s.replace(s.find("max_iterations = 20"), 19, "max_iterations = 20\nload_tolerance = 1.5");
+  EXPECT_EQ(error_key(s), "solver.load_tolerance");
 }
 
 }  // namespace

@@ -119,3 +119,31 @@ TEST(DualTime, ResidualRankingNamesTheWorstSolvedNodes) {
   const double solved0 = double(b0.hi[0] - b0.lo[0]) * (b0.hi[1] - b0.lo[1]) * (b0.hi[2] - b0.lo[2]) - 2;
   EXPECT_EQ(rr.block_points[0], solved0);
 }
+
+// The loads' stopping rule (PseudoControl::monitor): for values converging geometrically,
+// m_k = m_∞ + a ρ^k, the estimate is the change still to come from W − 1 iterations back,
+// |a| ρ^(k−W+1) (conservative by ρ^(1−W)); it needs 2W changes (infinite before) and is
+// infinite while the changes do not shrink (an oscillation of constant amplitude never
+// converges). Two components: the slower one decides once the faster has died out.
+TEST(MonitorTrack, TheChangeStillToComeOfAGeometricSeriesIsItsTail) {
+  MonitorTrack mt;
+  const int W = MonitorTrack::W;
+  const double rho_slow = 0.8, rho_fast = 0.3;
+  for (int k = 0; k < 40; ++k) {
+    const double fast = -2.0 * std::pow(rho_fast, k);
+    const double est = mt.update({1.5 + fast, -0.7 + 0.3 * std::pow(rho_slow, k)});
+    if (k < 2 * W) {
+      EXPECT_TRUE(std::isinf(est)) << k;
+      continue;
+    }
+    // Both windows (changes d_(k−2W+1) … d_k) hold the slow component's changes alone from
+    // k = 2W + 4 on (its change 0.06·0.8^(j−1) exceeds the fast one's 1.4·0.3^(j−1) from j = 5).
+    if (k < 2 * W + 4) continue;
+    const double tail = 0.3 * std::pow(rho_slow, k - W + 1);
+    EXPECT_NEAR(est, tail, 1e-9 * tail) << k;
+  }
+  MonitorTrack osc;
+  double est = 0;
+  for (int k = 0; k < 30; ++k) est = osc.update({k % 2 ? 1.0 : -1.0});
+  EXPECT_TRUE(std::isinf(est));
+}
