@@ -7,9 +7,12 @@
 // pitch-rate impulse in the first steps, docs/coupling.md "Coupling order"), one wingbeat at
 // T/40, T/80 and T/160 (multiples of 20: the kinematics' breakpoints fall on steps), 100
 // pseudo-iterations in every step whatever the residual (tolerance 1e-12 is never met). The
-// pseudo-time error is checked to sit below the time-step error: T/40 at 200 pseudo-iterations
-// moves the end state by less than a tenth of the T/80 - T/160 difference. Bound: p >= 1.7 on u, w,
-// q and θ (the issue's). About 30 minutes on two cores: nightly.
+// pseudo-time error is checked where it is largest, at the finest level: T/160 at 200
+// pseudo-iterations moves the end state by less than a tenth of the T/80 - T/160 difference (at
+// T/40 the check passed with room to spare while T/160's own error was a third of the difference:
+// docs/coupling.md). Bound: p >= 1.7 on u, w, q and θ (the issue's). Measured 24 Dec: orders u 2.66,
+// w -2.97, q 0.96, θ -2.78, the T/160 level's pseudo-time error 0.33 of the difference after the
+// ventral reversal — fails until the finest steps converge. About an hour on two cores: nightly.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -45,13 +48,13 @@ State4 fly(int steps, int iterations) {
 }  // namespace
 
 TEST(CouplingOrderNightly, FreeFlightThroughTheFlowIsSecondOrderInTheTimeStep) {
-  const State4 s40 = fly(40, 100), s80 = fly(80, 100), s160 = fly(160, 100), s40b = fly(40, 200);
+  const State4 s40 = fly(40, 100), s80 = fly(80, 100), s160 = fly(160, 100), s160b = fly(160, 200);
   const char* names[4] = {"u", "w", "q", "theta"};
   for (int k = 0; k < 4; ++k) {
     const double e1 = std::abs(s40[k] - s80[k]), e2 = std::abs(s80[k] - s160[k]);
-    const double ep = std::abs(s40b[k] - s40[k]);
+    const double ep = std::abs(s160b[k] - s160[k]);
     const double p = std::log2(e1 / e2);
-    std::printf("%s: T/40 %.8e T/80 %.8e T/160 %.8e  order %.3f  pseudo (T/40 at 200 its) %.3e\n", names[k], s40[k], s80[k],
+    std::printf("%s: T/40 %.8e T/80 %.8e T/160 %.8e  order %.3f  pseudo (T/160 at 200 its) %.3e\n", names[k], s40[k], s80[k],
                 s160[k], p, ep);
     EXPECT_LT(ep, 0.1 * e2) << names[k] << ": the pseudo-time error is not below the time-step error";
     EXPECT_GE(p, 1.7) << names[k];
