@@ -52,12 +52,7 @@ flight::Loads CfdAero::evaluate(double, const flight::BodyState&) {
   throw RunError("the CFD aerodynamic model is time-marching: use the stepping protocol (flight.integrator = \"heun\")");
 }
 
-flight::Loads CfdAero::loads() const {
-  const flight::Insect& ins = hc_.motion->insect();
-  return wing_loads(s_->blocks(), hc_.wing_of, ins.wings.size(), hc_.motion->body(s_->time()), s_->params().re,
-                    ins.ref.S / (ins.ref.c * ins.ref.c))
-      .loads;
-}
+flight::Loads CfdAero::loads() const { return current_loads(*s_, hc_.wing_of, *hc_.motion); }
 
 flight::Loads CfdAero::start(double t0, const flight::BodyState& x0) {
   path_->p = {t0, t0, x0, x0};

@@ -29,15 +29,24 @@ struct HoverCase : run::RunControls {
   long wingbeats = 0;
 };
 
-// The monitor of solver.load_tolerance (flow::PseudoControl::monitor): the wings' total force
-// and moment about the body origin over the weight (F/W, M/(W c), body axes) at the solver's
-// current iterate. Solver: run::System or graph::MultiBlockSolver (blocks(), time(), params()).
+// The wings' loads at the solver's current iterate (blocks[b] carries wing wing_of[b]), the body
+// where `motion` has it at the solver's time. Solver: run::System or graph::MultiBlockSolver
+// (blocks(), time(), params()).
+template <class Solver>
+flight::Loads current_loads(Solver& s, const std::vector<int>& wing_of, const InsectMotion& motion) {
+  const flight::Insect& ins = motion.insect();
+  return wing_loads(s.blocks(), wing_of, ins.wings.size(), motion.body(s.time()), s.params().re, ins.ref.S / (ins.ref.c * ins.ref.c))
+      .loads;
+}
+
+// The monitor of solver.load_tolerance (flow::PseudoControl::monitor): current_loads' total
+// force and moment about the body origin over the weight (F/W, M/(W c), body axes). s must
+// outlive the monitor.
 template <class Solver>
 std::function<std::vector<double>()> load_monitor(Solver& s, const HoverCase& hc) {
-  const flight::Insect& ins = hc.motion->insect();
-  const double S = ins.ref.S / (ins.ref.c * ins.ref.c), weight = ins.mass() * ins.g;
-  return [&s, wing_of = hc.wing_of, motion = hc.motion, nw = ins.wings.size(), S, weight] {
-    const flight::Load L = wing_loads(s.blocks(), wing_of, nw, motion->body(s.time()), s.params().re, S).loads.total();
+  const double weight = hc.motion->insect().mass() * hc.motion->insect().g;
+  return [&s, wing_of = hc.wing_of, motion = hc.motion, weight] {
+    const flight::Load L = current_loads(s, wing_of, *motion).total();
     std::vector<double> m(6);
     for (int k = 0; k < 3; ++k) {
       m[std::size_t(k)] = L.F(k) / weight;
