@@ -212,7 +212,8 @@ std::unique_ptr<FlightSetup> open_flight_case(Case c, int threads) {
 
 std::unique_ptr<FlightSetup> open_flight_case(const std::string& file, int threads) { return open_flight_case(Case::load(file), threads); }
 
-FlightHistory::FlightHistory(const std::filesystem::path& path, const Insect& ins, bool append) {
+FlightHistory::FlightHistory(const std::filesystem::path& path, const Insect& ins, bool append, bool iterations)
+    : iterations_(iterations) {
   std::vector<Column> cols{{"t", "c/U"}, {"u", "U"}, {"v", "U"}, {"w", "U"}, {"p", "U/c"}, {"q", "U/c"},
                            {"r", "U/c"}, {"roll", "rad"}, {"pitch", "rad"}, {"yaw", "rad"}, {"u_E", "U"},
                            {"v_E", "U"}, {"w_E", "U"}, {"x_E", "c"}, {"y_E", "c"}, {"z_E", "c"}};
@@ -220,10 +221,11 @@ FlightHistory::FlightHistory(const std::filesystem::path& path, const Insect& in
   for (auto* n : names) cols.push_back({n, ""});
   for (const auto& w : ins.wings)
     for (auto* n : names) cols.push_back({w.name + "_" + n, ""});
+  if (iterations_) cols.push_back({"pseudo_iterations", ""});
   csv_ = CsvWriter(path, cols, append);
 }
 
-void FlightHistory::row(double t, const BodyState& x, const Loads& L) {
+void FlightHistory::row(double t, const BodyState& x, const Loads& L, long iterations) {
   Euler e = euler_angles(x.q);
   Vec3 vE = x.v_E();
   Load tot = L.total();
@@ -235,6 +237,7 @@ void FlightHistory::row(double t, const BodyState& x, const Loads& L) {
   };
   add(tot);
   for (const auto& w : L.wings) add(w);
+  if (iterations_) r.push_back(double(iterations));
   csv_.row(r);
 }
 

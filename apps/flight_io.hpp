@@ -49,10 +49,13 @@ flight::TrimResult read_trim_checkpoint(const std::filesystem::path& path, const
 // <wing>_CX ... <wing>_Cn for every wing.
 class FlightHistory {
  public:
-  FlightHistory(const std::filesystem::path& path, const flight::Insect& ins, bool append = false);
-  void row(double t, const flight::BodyState& x, const flight::Loads& L);
+  // With `iterations`, a last column pseudo_iterations: the model's inner iterations of the
+  // step the row ends (AeroModel::step_iterations; the CFD model's pseudo-iterations).
+  FlightHistory(const std::filesystem::path& path, const flight::Insect& ins, bool append = false, bool iterations = false);
+  void row(double t, const flight::BodyState& x, const flight::Loads& L, long iterations = -1);
  private:
   CsvWriter csv_;
+  bool iterations_ = false;
 };
 
 Json reference_json(const flight::Insect& ins);

@@ -90,10 +90,17 @@ int run_flight(Case& c, const RunOptions& opt) {
       if (!std::isfinite(tk)) throw InputError(from.string(), "", "a complete flight checkpoint of this case", "no time in it");
       for (const char* f : {"history.csv", "disturbance.csv"}) run::trim_history(out / f, tk);
     }
-    FlightHistory hist(out / "history.csv", ins, !restored.empty());
+    const bool counted = s.aero->step_iterations() >= 0;   // a model with an inner solve (CFD)
+    FlightHistory hist(out / "history.csv", ins, !restored.empty(), counted);
+    long iterations = 0, counted_steps = 0;   // over the steps this invocation flies
     auto keep = [&](long n, double t, const BodyState& x, const Loads& L) {
+      const long its = n > 0 ? s.aero->step_iterations() : 0;
+      if (n > 0 && counted) {
+        iterations += its;
+        ++counted_steps;
+      }
       if (n % fc.output_every == 0) {
-        hist.row(t, x, L);
+        hist.row(t, x, L, its);
         ++rows;
       }
     };
@@ -214,6 +221,10 @@ int run_flight(Case& c, const RunOptions& opt) {
                           {"Cm", mean.M.y()}, {"Cn", mean.M.z()}})
         m[k] = v;
       res["mean_last_wingbeat"] = m;
+    }
+    if (counted) {
+      res["pseudo_iterations_total"] = iterations;
+      res["pseudo_iterations_per_step"] = double(iterations) / double(std::max(1L, counted_steps));
     }
     j["results"] = res;
   } catch (const InputError&) {

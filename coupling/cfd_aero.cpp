@@ -59,6 +59,7 @@ flight::Loads CfdAero::start(double t0, const flight::BodyState& x0) {
   s_->place(t0);   // the grids at the body's start; the air at rest
   s_->set_field([](double, double, double) { return std::array<double, 4>{0, 0, 0, 0}; });
   keep();
+  pending_iterations_ = step_iterations_ = 0;
   return loads();
 }
 
@@ -67,10 +68,15 @@ flight::Loads CfdAero::advance(const flight::BodyPath& path) {
                                             " but the flow is at t = " + std::to_string(s_->time()));
   path_->p = path;
   report_ = s_->step(path.t1 - path.t0, hc_.pc);
+  pending_iterations_ += report_.iterations;
   return loads();
 }
 
-void CfdAero::commit() { keep(); }
+void CfdAero::commit() {
+  keep();
+  step_iterations_ = pending_iterations_;
+  pending_iterations_ = 0;
+}
 
 void CfdAero::reject() { put_back(); }
 
@@ -142,6 +148,7 @@ void CfdAero::restore(std::istream& in) {
       get(l.data[m].data(), sizeof(double) * n);
     }
   put_back();
+  pending_iterations_ = step_iterations_ = 0;
 }
 
 }  // namespace flapsim::coupling

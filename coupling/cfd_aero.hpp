@@ -34,6 +34,7 @@ class CfdAero : public flight::AeroModel {
   void reject() override;
   void save(std::ostream& out) const override;
   void restore(std::istream& in) override;
+  long step_iterations() const override { return step_iterations_; }
 
   const graph::MultiBlockSolver& solver() const { return *s_; }
   const flow::PseudoReport& last_report() const { return report_; }
@@ -46,6 +47,7 @@ class CfdAero : public flight::AeroModel {
   std::unique_ptr<graph::MultiBlockSolver> s_;
   std::unique_ptr<Levels> committed_;
   flow::PseudoReport report_;
+  long pending_iterations_ = 0, step_iterations_ = 0;   // since the last commit; of the step it committed
   flight::Loads loads() const;
   void keep();      // committed_ = the flow now
   void put_back();  // the flow = committed_

@@ -47,6 +47,10 @@ class AeroModel {
   virtual void reject() = 0;
   virtual void save(std::ostream& out) const = 0;
   virtual void restore(std::istream& in) = 0;
+  // What the last committed step cost the model's inner solve: its iterations summed over every
+  // advance of the step, rejected ones included (the CFD bridge: pseudo-iterations of the
+  // predictor and the corrector). -1: the model has no inner iteration.
+  virtual long step_iterations() const { return -1; }
 };
 
 // A stateless model gets the stepping protocol for free: advance() evaluates at the end of the

@@ -92,6 +92,7 @@ TEST(CfdAero, RejectAndRestoreReturnToTheCommittedFlow) {
   b.commit();
   const flight::BodyPath p1 = path(h, h, x0, 0.05), p2 = path(h, h, x0, -0.05);
   a.advance(p1);
+  const long rejected = a.last_report().iterations;
   a.reject();
   const flight::Loads La = a.advance(p2);
   const flight::Loads Lb = b.advance(p2);
@@ -99,6 +100,10 @@ TEST(CfdAero, RejectAndRestoreReturnToTheCommittedFlow) {
   // save after the commit of p2, restore into a fresh model, take the same next step
   a.commit();
   b.commit();
+  // the step's cost counts every advance of it, the rejected one too
+  EXPECT_EQ(b.step_iterations(), b.last_report().iterations);
+  EXPECT_EQ(a.step_iterations(), rejected + a.last_report().iterations);
+  EXPECT_GT(rejected, 0);
   std::stringstream ck;
   a.save(ck);
   Case c3 = g1("free");
@@ -126,6 +131,12 @@ TEST(CfdAero, FreeFlightRestartContinuesBitForBit) {
   const std::string ha = read_file(dir / "a" / "history.csv"), hb = read_file(dir / "b" / "history.csv");
   EXPECT_EQ(std::count(ha.begin(), ha.end(), '\n'), 6);   // header, t = 0 and four steps
   EXPECT_EQ(ha, hb);
+  // the last column: each step's pseudo-iterations (one flow advance per step, along the
+  // predicted path: the cap's 3)
+  const std::string header = ha.substr(0, ha.find('\n'));
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "pseudo_iterations");
+  const std::string last = ha.substr(ha.rfind('\n', ha.size() - 2) + 1);
+  EXPECT_EQ(std::stod(last.substr(last.rfind(',') + 1)), 3.0);
 }
 
 }  // namespace
