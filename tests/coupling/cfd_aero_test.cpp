@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 Case g1(const std::string& mode) {
   std::string s = read_file(fs::path(FLAPSIM_SOURCE_DIR) / "cases/hawkmoth/hover-g1.toml");
-  s.replace(s.find("max_iterations = 20"), 19, "max_iterations = 3");
+  s.replace(s.find("max_iterations = 60"), 19, "max_iterations = 3");
   s.replace(s.find("mode = \"tethered\""), 17, "mode = \"" + mode + "\"");
   return Case::from_string(s, (fs::path(FLAPSIM_SOURCE_DIR) / "cases/hawkmoth/hover-g1.toml").string());
 }

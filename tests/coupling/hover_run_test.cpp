@@ -128,7 +128,7 @@ TEST(WingLoads, BodyAxesAndCoefficientUnits) {
 // `to` replaced in the case text first (empty: none).
 HoverCase short_g1(long steps, const std::string& from = "", const std::string& to = "") {
   std::string s = hover_g1();
-  s.replace(s.find("max_iterations = 20"), 19, "max_iterations = 3");
+  s.replace(s.find("max_iterations = 60"), 19, "max_iterations = 3");
   if (!from.empty()) s.replace(s.find(from), from.size(), to);
   Case c = Case::from_string(s, (fs::path(FLAPSIM_SOURCE_DIR) / "cases/hawkmoth/hover-g1.toml").string());
   HoverCase hc = read_hover_case(c);
@@ -195,7 +195,8 @@ TEST(HoverRun, RestartWithOtherKinematicsIsRefusedAndWithMoreWingbeatsContinues)
 TEST(HoverRun, LoadToleranceStopsTheStepWhenTheLoadsHaveConverged) {
   auto run = [&](const std::string& name, const std::string& solver) {
     std::string s = hover_g1();
-    s.replace(s.find("max_iterations = 20"), 19, solver);
+    s.replace(s.find("load_tolerance = 0.01"), 21, "");   // the case's rule off (its comment stays a comment)
+    s.replace(s.find("max_iterations = 60"), 19, solver);
     Case c = Case::from_string(s, (fs::path(FLAPSIM_SOURCE_DIR) / "cases/hawkmoth/hover-g1.toml").string());
     HoverCase hc = read_hover_case(c);
     hc.steps = 1;
@@ -236,7 +237,7 @@ TEST(HoverRun, LoadToleranceStopsTheStepWhenTheLoadsHaveConverged) {
   EXPECT_LT(tight[0], 60);
   EXPECT_LT(distance(tight), distance(loose));
   std::string s = hover_g1();
-  s.replace(s.find("max_iterations = 20"), 19, "max_iterations = 20\nload_tolerance = 1.5");
+  s.replace(s.find("load_tolerance = 0.01"), 21, "load_tolerance = 1.5");
   EXPECT_EQ(error_key(s), "solver.load_tolerance");
 }
 
