@@ -131,13 +131,16 @@ class MultiBlock : public SolverSystem<graph::MultiBlockSolver> {
   const graph::Connectivity& conn() const { return s_.connectivity(); }
 };
 
-// Receivers and orphans after each update; holes and connectivity timings in the results.
+// Receivers, orphans and nodes back from a hole (re-initialised by interpolation) after each
+// update; holes and connectivity timings in the results.
 class ConnectivityReport : public Observer {
  public:
   explicit ConnectivityReport(const MultiBlock& s) : s_(s) {}
-  void columns(bool, std::vector<Column>& c) const override { c.insert(c.end(), {{"receivers", ""}, {"orphans", ""}}); }
+  void columns(bool, std::vector<Column>& c) const override {
+    c.insert(c.end(), {{"receivers", ""}, {"orphans", ""}, {"reentered", ""}});
+  }
   void row(const Tick&, std::vector<double>& v) override {
-    v.insert(v.end(), {double(s_.stats().receivers), double(s_.stats().orphans)});
+    v.insert(v.end(), {double(s_.stats().receivers), double(s_.stats().orphans), double(s_.stats().reentered)});
   }
   void summary(Json&, Json& res) override {
     res["receivers"] = s_.stats().receivers;

@@ -61,18 +61,18 @@ TEST(CfdAero, HeldBodyGivesTheTetheredRunsLoads) {
     aero.commit();
   }
   // the last history row's total CX..Cn (after step, t, pseudo_iterations, residual,
-  // residual_drop, divergence, receivers, orphans, phase)
+  // residual_drop, divergence, receivers, orphans, reentered, phase)
   std::vector<double> row;
   {
     std::istringstream in(hist.substr(hist.rfind('\n', hist.size() - 2) + 1));
     std::string cell;
     while (std::getline(in, cell, ',')) row.push_back(std::stod(cell));
   }
-  ASSERT_GE(row.size(), 15u);
+  ASSERT_GE(row.size(), 16u);
   const flight::Load T = L.total();
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(T.F(k), row[9 + std::size_t(k)], 1e-9 * std::max(1.0, std::abs(T.F(k)))) << k;
-    EXPECT_NEAR(T.M(k), row[12 + std::size_t(k)], 1e-9 * std::max(1.0, std::abs(T.M(k)))) << k;
+    EXPECT_NEAR(T.F(k), row[10 + std::size_t(k)], 1e-9 * std::max(1.0, std::abs(T.F(k)))) << k;
+    EXPECT_NEAR(T.M(k), row[13 + std::size_t(k)], 1e-9 * std::max(1.0, std::abs(T.M(k)))) << k;
   }
 }
 
