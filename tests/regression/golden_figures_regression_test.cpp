@@ -126,3 +126,17 @@ TEST(GoldenRegression, FlightQuasiSteadyTrim) {
            {"hawkmoth-trim.phi_mean_deg", "equal", 1e-6, value(s, "trim.phi_mean_deg")},
            {"hawkmoth-trim.iterations", "at_most", 0.0, value(s, "trim.iterations")}});
 }
+
+// The tethered hover's cost (issue 11's golden iteration counts): one wingbeat of the shipped
+// hover-g1 from rest, at its own stopping rule (load_tolerance 0.01, cap 60). A change that
+// slows the pseudo-time convergence raises the iterations per step and fails here. The wingbeat's
+// vertical force is compared at 1e-3, not round-off: the load rule stops each step at a
+// data-dependent count, and a round-off difference that moves one stop by an iteration moves the
+// mean by ~2e-4 (docs/performance.md: 1.1379 against 1.1381 W from a capped step's round-off).
+TEST(GoldenRegression, HawkmothHoverWingbeatPseudoIterations) {
+  const Json s = run("run", "cases/hawkmoth/hover-g1.toml",
+                     "\"flight.wingbeats\" = 1\n\"output.field_phases\" = []\n\"output.checkpoint_every\" = 0\n", "hover-g1-wb1");
+  compare({{"hover-g1-wb1.pseudo_iterations_per_step", "at_most", 0.10, value(s, "results.pseudo_iterations_per_step")},
+           {"hover-g1-wb1.steps_not_converged", "at_most", 0.0, value(s, "results.steps_not_converged")},
+           {"hover-g1-wb1.vertical_force_over_weight", "equal", 1e-3, value(s, "results.wingbeats[0].vertical_force_over_weight")}});
+}
