@@ -3,19 +3,20 @@
 "The tolerance for unsteady runs, chosen by its effect").
 
 Flies hover-g1 three wingbeats from rest at a fixed 20 pseudo-iterations per step, then wingbeat 4
-from that checkpoint at each setting, and prints, per setting, the iterations per step and the
+from that checkpoint at each setting, and prints, per setting (the tolerance, and the CFL at the chosen one), the iterations per step and the
 wingbeat-4 means' differences from the tight reference (load_tolerance 1e-4, cap 400), in % of the
 weight (forces), of weight x c (pitch moment) and of the power.
 
     bench/studies/hover_tolerance.py [--flapsim build/flapsim] [--out out/tolerance-study] [--threads 1]
 
-About 1.5 h of one core (the reference alone ~0.5 h). Runs already in --out are reused.
+About 2 h of one core (the reference alone ~0.5 h). Runs already in --out are reused.
 """
 import argparse, csv, json, os, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CASE = os.path.join(ROOT, "cases/hawkmoth/hover-g1.toml")
 OFF = ["solver.tolerance=1e-12"]   # the RMS rule never met: the setting alone ends the step
+BETA = "flow.beta=33.333333333333336"   # the unsteady rule's β at CFL 10 and T/100: (10 U)²/3
 SETTINGS = [
     ("ref", OFF + ["solver.max_iterations=400", "solver.min_iterations=10", "solver.load_tolerance=1e-4"]),
     ("fixed 10", ["solver.load_tolerance=0", "solver.max_iterations=10"]),
@@ -25,6 +26,10 @@ SETTINGS = [
     ("load 0.01", OFF + ["solver.max_iterations=200", "solver.load_tolerance=0.01"]),
     ("load 0.003", OFF + ["solver.max_iterations=200", "solver.load_tolerance=0.003"]),
     ("load 0.001", OFF + ["solver.max_iterations=200", "solver.load_tolerance=0.001"]),
+    # the pseudo-time step at the shipped rule, β held at the CFL-10 rule's value (which would
+    # otherwise grow with the CFL): docs/numerics.md "A larger pseudo-time step"
+    ("load 0.01 cfl 20", OFF + ["solver.max_iterations=200", "solver.load_tolerance=0.01", "solver.cfl=20", BETA]),
+    ("load 0.01 cfl 40", OFF + ["solver.max_iterations=200", "solver.load_tolerance=0.01", "solver.cfl=40", BETA]),
 ]
 
 
