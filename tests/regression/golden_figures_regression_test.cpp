@@ -130,9 +130,11 @@ TEST(GoldenRegression, FlightQuasiSteadyTrim) {
 // The tethered hover's cost (issue 11's golden iteration counts): one wingbeat of the shipped
 // hover-g1 from rest, at its own stopping rule (load_tolerance 0.01, cap 60). A change that
 // slows the pseudo-time convergence raises the iterations per step and fails here. The wingbeat's
-// vertical force is compared at 1e-3, not round-off: the load rule stops each step at a
-// data-dependent count, and a round-off difference that moves one stop by an iteration moves the
-// mean by ~2e-4 (docs/performance.md: 1.1379 against 1.1381 W from a capped step's round-off).
+// vertical force is compared at 1e-3 (relative), not round-off: the load rule stops each step at
+// a data-dependent count, so a round-off change can move a stop by an iteration; a round-off
+// change through capped steps moved this wingbeat's mean by 2e-4 (docs/performance.md: 1.1381 →
+// 1.1379 W). The figure pins the code's answer (a regression, not a verification: the hover's
+// lift is compared with the supplement in docs/coupling.md, where it falls short).
 TEST(GoldenRegression, HawkmothHoverWingbeatPseudoIterations) {
   const Json s = run("run", "cases/hawkmoth/hover-g1.toml",
                      "\"flight.wingbeats\" = 1\n\"output.field_phases\" = []\n\"output.checkpoint_every\" = 0\n", "hover-g1-wb1");
