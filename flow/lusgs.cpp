@@ -19,17 +19,20 @@ using namespace kernels;
 
 namespace {
 // Per-thread buffers: the accumulated neighbour terms and the recurrence coefficients of a
-// line, and (block split) D⁻¹ of every line of the chunk the thread sweeps — a chunk is swept
-// start to end by one task, so the buffer never mixes chunks.
+// line, and (block split) D⁻¹ and the three directions' Jacobian coefficients of every line of
+// the chunk the thread sweeps — a chunk is swept start to end by one task, so the buffer never
+// mixes chunks.
 struct Line {
-  aligned_vector buf, dinv;
+  aligned_vector buf, dinv, jac;
   Q4w acc;
   LineCoeffs c;
-  long ld = 0;
+  long ld = 0, lj = 0;
   void ensure(long ld_, long lines_dinv) {
     ld = ld_ + long(simd_width);   // the padded SIMD lanes of a line (kernels/lusgs_K.hpp)
+    lj = ld + 2 * long(simd_width);   // the i coefficients also at i = −1 and n, from an aligned origin
     if (long(buf.size()) < 24 * ld) buf.assign(std::size_t(24 * ld), 0.0);
     if (long(dinv.size()) < 16 * ld * lines_dinv) dinv.assign(std::size_t(16 * ld * lines_dinv), 0.0);
+    if (long(jac.size()) < 12 * lj * lines_dinv) jac.assign(std::size_t(12 * lj * lines_dinv), 0.0);
     double* p = buf.data();
     acc = {p, p + ld, p + 2 * ld, p + 3 * ld};
     for (int e = 0; e < 16; ++e) c.m[e] = p + (4 + e) * ld;
@@ -37,6 +40,10 @@ struct Line {
   }
   void dinv_line(long line, double* out[16]) {
     for (int e = 0; e < 16; ++e) out[e] = dinv.data() + (16 * line + e) * ld;
+  }
+  JacCoeffs jac_line(long line, int d) {
+    double* p = jac.data() + (12 * line + 4 * d) * lj + long(simd_width);
+    return {{p, p + lj, p + 2 * lj, p + 3 * lj}};
   }
 };
 
@@ -58,7 +65,8 @@ struct Chunk {
 
 // The two splits of the neighbour Jacobians (docs/numerics.md "The implicit operator") as
 // policies of one sweep (sweep_chunks): each gives what a neighbour line adds to the
-// accumulated right-hand side (neighbour) and, from its diagonal (1/D or D⁻¹), the coefficients
+// accumulated right-hand side (neighbour; the neighbour line's index in the chunk and the shift
+// along i name its Jacobian coefficients) and, from its diagonal (1/D or D⁻¹), the coefficients
 // of a line's i-recurrence (coeffs), which the sweep then solves (lusgs_line_solve).
 // ScalarSplit: Ã± = ½(A ± r I) and the scalar D = (1 + 1/CFL) Σ_d r_d [+ b0 (1/J)/Δt] (kernels/lusgs_K.hpp).
 class ScalarSplit {
@@ -69,7 +77,7 @@ class ScalarSplit {
   static long dinv_lines(const Chunk&) { return 0; }
   // acc += Ã^sign Δq of the neighbour line at o_nb in direction d (w is always 1 here: only
   // the Gauss–Seidel sweeps weigh by −1)
-  void neighbour(Chunk& c, double sign, double /*w*/, int d, long o_nb) const {
+  void neighbour(Chunk& c, double sign, double /*w*/, int d, long o_nb, long /*line_nb*/, long /*di*/) const {
     Block& b = c.b;
     lusgs_neighbour(arch{}, sign, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), c.prm.beta, c.line.acc, c.n);
   }
@@ -99,24 +107,34 @@ class BlockSplit {
       : act_{double(direction_active(b, 0)), double(direction_active(b, 1)), double(direction_active(b, 2))},
         inv_cfl_(1.0 / prm.cfl), b0_(tt.b0) {}
   static long dinv_lines(const Chunk& c) { return c.lines(); }
-  // acc += w Â^sign Δq of the neighbour line at o_nb in direction d
-  [[gnu::noipa]] void neighbour(Chunk& c, double sign, double w, int d, long o_nb) const {
+  // acc += w Â^sign Δq of the neighbour line at o_nb in direction d (chunk line line_nb, shifted
+  // by di along i)
+  [[gnu::noipa]] void neighbour(Chunk& c, double sign, double w, int d, long o_nb, long line_nb, long di) const {
     Block& b = c.b;
-    lusgs_block_neighbour(arch{}, sign, w, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, b.qv(b.dq, o_nb), c.prm.beta,
-                          c.prm.entropy, c.line.acc, c.n);
+    lusgs_block_neighbour(arch{}, sign, w, b.qv(b.q, o_nb), b.metric(d, o_nb), b.r[d] + o_nb, c.line.jac_line(line_nb, d).shift(di),
+                          b.qv(b.dq, o_nb), c.prm.beta, c.line.acc, c.n);
   }
   // The recurrence of line (j, k) at o from acc (from_dq: the backward LU-SGS sweep's D Δq*
-  // term). D⁻¹ is computed in the first forward sweep (first), then reused.
+  // term). The line's Jacobian coefficients and D⁻¹ are computed in the first forward sweep
+  // (first), then reused: every neighbour a sweep reads was swept forward before it.
   [[gnu::noipa]] void coeffs(Chunk& c, int s, bool from_dq, bool first, int j, int k, long o) const {
     Block& b = c.b;
     const Q4w& acc = c.line.acc;
+    const long line = c.line_index(j, k);
     const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
+                       {c.line.jac_line(line, 0), c.line.jac_line(line, 1), c.line.jac_line(line, 2)},
                        {act_[0], act_[1], act_[2]}, b.geo[1] + o, inv_cfl_, b0_};
     double* dinv[16];
-    c.line.dinv_line(c.line_index(j, k), dinv);
-    if (first) lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, c.prm.beta, c.prm.entropy, dinv, c.n);
+    c.line.dinv_line(line, dinv);
+    if (first) {
+      // i: the line and its two ends' neighbours (i = −1, n), which the recurrences couple to
+      lusgs_block_jacobian_coeffs(arch{}, b.qv(b.q, o - 1), b.metric(0, o - 1), c.prm.beta, c.prm.entropy, bd.jc[0].shift(-1), c.n + 2);
+      for (int d = 1; d < 3; ++d)
+        if (act_[d] != 0.0) lusgs_block_jacobian_coeffs(arch{}, b.qv(b.q, o), b.metric(d, o), c.prm.beta, c.prm.entropy, bd.jc[d], c.n);
+      lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, c.prm.beta, dinv, c.n);
+    }
     lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, Q4{acc.p, acc.u, acc.v, acc.w}, b.qv(b.dq, o), c.prm.beta,
-                            c.prm.entropy, c.line.c, c.n);
+                            c.line.c, c.n);
   }
 
  private:
@@ -160,11 +178,11 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
     // The lower (+) or upper (−) j and k neighbours inside the chunk, weight w.
     auto lines_jk = [&](double sign, double w, int j, int k, long o) {
       if (sign > 0) {
-        if (act[1] && j > jlo) sp.neighbour(c, +1.0, w, 1, o - L.ld);
-        if (act[2] && k > klo) sp.neighbour(c, +1.0, w, 2, o - L.sk);
+        if (act[1] && j > jlo) sp.neighbour(c, +1.0, w, 1, o - L.ld, c.line_index(j - 1, k), 0);
+        if (act[2] && k > klo) sp.neighbour(c, +1.0, w, 2, o - L.sk, c.line_index(j, k - 1), 0);
       } else {
-        if (act[1] && j < jhi - 1) sp.neighbour(c, -1.0, w, 1, o + L.ld);
-        if (act[2] && k < khi - 1) sp.neighbour(c, -1.0, w, 2, o + L.sk);
+        if (act[1] && j < jhi - 1) sp.neighbour(c, -1.0, w, 1, o + L.ld, c.line_index(j + 1, k), 0);
+        if (act[2] && k < khi - 1) sp.neighbour(c, -1.0, w, 2, o + L.sk, c.line_index(j, k + 1), 0);
       }
     };
     const int sweeps = Split::gauss_seidel ? prm.sweeps : 1;
@@ -178,7 +196,7 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
           lines_jk(+1.0, 1.0, j, k, o);
           if (gs) {
             lines_jk(-1.0, -1.0, j, k, o);
-            if (act[0]) sp.neighbour(c, -1.0, -1.0, 0, o + 1);
+            if (act[0]) sp.neighbour(c, -1.0, -1.0, 0, o + 1, c.line_index(j, k), +1);
           }
           sp.coeffs(c, +1, false, sweep == 0, j, k, o);
           lusgs_line_solve(+1, c.line.c, b.qw(b.dq, o), n);
@@ -191,7 +209,7 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
           if (gs) {
             minus_res(o);
             lines_jk(+1.0, 1.0, j, k, o);
-            if (act[0]) sp.neighbour(c, +1.0, 1.0, 0, o - 1);
+            if (act[0]) sp.neighbour(c, +1.0, 1.0, 0, o - 1, c.line_index(j, k), -1);
             lines_jk(-1.0, -1.0, j, k, o);
           } else {
             for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, 0.0);

@@ -69,6 +69,11 @@ struct AcJacobian {
     AcEigen<V> e(U, st, beta, sx * sx + sy * sy + sz * sz);
     sylvester_coeffs(U, e.h, e.c, ent, a0, a1, a2, rho);
   }
+  // From coefficients computed before (kernels/lusgs_K.hpp JacCoeffs): U as above, no eigenvalues.
+  AcJacobian(V b, const Dir<V>& S, V u_, V v_, V w_, V a0_, V a1_, V a2_, V rho_)
+      : beta(b), sx(S.sx), sy(S.sy), sz(S.sz), u(u_), vv(v_), w(w_), a0(a0_), a1(a1_), a2(a2_), rho(rho_) {
+    U = S.st + sx * u + sy * vv + sz * w;
+  }
   State<V> apply(const State<V>& x) const { return ac_apply(beta, sx, sy, sz, U, u, vv, w, x); }   // A x
   // |A| x from x, A x and A² x (per component: three products meet in one sum)
   State<V> abs_apply(const State<V>& x, const State<V>& ax, const State<V>& aax) const {

@@ -133,16 +133,41 @@ inline void inverse4(const V m[16], V inv[16]) {
   inv[14] = (-m[12] * s3 + m[13] * s1 - m[14] * s0) * id; inv[15] = (m[8] * s3 - m[9] * s1 + m[10] * s0) * id;
 }
 
-// acc += w Â^sign_nb Δq_nb,  Â^sign = ½(A_nb + sign |A_nb|) + sign ν_nb I,  on n consecutive
-// nodes (nb pointers already at the neighbour of each node); w = ±1.
+// The coefficients of one direction's Jacobian at each node (Sylvester's a0, a1, a2 and ρ, with
+// the entropy bound): D⁻¹, the neighbour products and the line recurrences each need the
+// Jacobian of every node in every direction, nine constructions per node (a square root and
+// three divisions each) for three distinct ones. They are computed once per pseudo-iteration
+// (lusgs_block_jacobian_coeffs, in the first forward sweep) and read by the other kernels.
+struct JacCoeffs {
+  double* a[4];   // a0, a1, a2, ρ
+  JacCoeffs shift(long o) const { return {{a[0] + o, a[1] + o, a[2] + o, a[3] + o}}; }
+};
+
+template <class V>
+inline AcJacobian<V> jacobian_from(V beta, const Dir<V>& S, V u, V vv, V w, const JacCoeffs& c, std::size_t i) {
+  return AcJacobian<V>(beta, S, u, vv, w, v::load<V>(c.a[0] + i), v::load<V>(c.a[1] + i), v::load<V>(c.a[2] + i), v::load<V>(c.a[3] + i));
+}
+
 template <class Arch>
-void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_nb, const double* r_nb, Q4 dq_nb,
-                           double beta, double entropy, Q4w acc, std::size_t n) {
+void lusgs_block_jacobian_coeffs(Arch, Q4 q, Metric m, double beta, double entropy, JacCoeffs out, std::size_t n) {
+  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
+    using V = decltype(tag);
+    const AcJacobian<V> a(V(beta), Dir<V>::load(m, i), v::load<V>(q.u + i), v::load<V>(q.v + i), v::load<V>(q.w + i), V(entropy));
+    v::store(out.a[0] + i, a.a0); v::store(out.a[1] + i, a.a1); v::store(out.a[2] + i, a.a2); v::store(out.a[3] + i, a.rho);
+  });
+}
+
+// acc += w Â^sign_nb Δq_nb,  Â^sign = ½(A_nb + sign |A_nb|) + sign ν_nb I,  on n consecutive
+// nodes (nb pointers, the Jacobian coefficients jc_nb included, already at the neighbour of each
+// node); w = ±1.
+template <class Arch>
+void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_nb, const double* r_nb, JacCoeffs jc_nb, Q4 dq_nb,
+                           double beta, Q4w acc, std::size_t n) {
   simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V sg(sign), wt(weight);
-    AcJacobian<V> a(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i), v::load<V>(q_nb.w + i),
-                    V(entropy));   // not const: see kernels/ac_jacobian_K.hpp AcJacobian
+    AcJacobian<V> a = jacobian_from(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i),
+                                    v::load<V>(q_nb.w + i), jc_nb, i);   // not const: see kernels/ac_jacobian_K.hpp AcJacobian
     const State<V> x = State<V>::load(dq_nb, i), y = a.split_apply(sg, x);
     const V nu = sg * viscous_part(v::load<V>(r_nb + i), a.rho);
     (State<V>::load(acc, i) + wt * (y + nu * x)).store(acc, i);
@@ -152,6 +177,7 @@ void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_n
 struct BlockDiag {
   Metric m[3];          // metrics of the three directions at the nodes
   const double* r[3];   // r_d per node
+  JacCoeffs jc[3];      // the Jacobian coefficients of the three directions at the nodes (i: also at i = −1 and n)
   double active[3];     // 1 for a direction with variation, 0 otherwise (no Jacobian)
   const double* vol;    // 1/J
   double inv_cfl;       // 1/CFL
@@ -162,17 +188,17 @@ struct BlockDiag {
 // and reused by every sweep (D depends on q^m only). D = Σ_d (2·½|A_d| + 2ν_d) + (1/CFL) Σ r_d
 // + (b0/Δt)/J on the momentum rows. The low-dissipation convection's D ≤ |A| keeps this operator.
 template <class Arch>
-void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, double entropy, double* const dinv[16], std::size_t n) {
+void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, double* const dinv[16], std::size_t n) {
   simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
-    const V b(beta), ent(entropy), zero(0.0);
+    const V b(beta), zero(0.0);
     V u = v::load<V>(q.u + i), vv = v::load<V>(q.v + i), w = v::load<V>(q.w + i);
     V D[16], Di[16], t[16];
     V diag = V(d.inv_cfl) * (v::load<V>(d.r[0] + i) + v::load<V>(d.r[1] + i) + v::load<V>(d.r[2] + i));
     for (int e = 0; e < 16; ++e) D[e] = zero;
     for (int dir = 0; dir < 3; ++dir) {
       if (d.active[dir] == 0.0) continue;
-      AcJacobian<V> a(b, Dir<V>::load(d.m[dir], i), u, vv, w, ent);
+      AcJacobian<V> a = jacobian_from(b, Dir<V>::load(d.m[dir], i), u, vv, w, d.jc[dir], i);
       a.split_matrix(zero, zero, t);   // ½|A_d|
       for (int e = 0; e < 16; ++e) D[e] = D[e] + t[e] + t[e];
       diag = diag + V(2.0) * viscous_part(v::load<V>(d.r[dir] + i), a.rho);
@@ -190,14 +216,14 @@ void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, doubl
 //   b = D⁻¹ acc, or b = dq*_i − D⁻¹ acc for the LU-SGS backward sweep (from_dq).
 template <class Arch>
 void lusgs_block_line_coeffs(Arch, int s, bool from_dq, Q4 q, const BlockDiag& d, const double* const dinv[16], Q4 acc,
-                             Q4 dq, double beta, double entropy, const LineCoeffs& c, std::size_t n) {
+                             Q4 dq, double beta, const LineCoeffs& c, std::size_t n) {
   const long nb = -s;
   simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     V Di[16], B[16];
     for (int e = 0; e < 16; ++e) Di[e] = v::load<V>(dinv[e] + i);
-    AcJacobian<V> a(V(beta), Dir<V>::load(d.m[0].shift(nb), i), v::load<V>(q.u + i + nb), v::load<V>(q.v + i + nb),
-                    v::load<V>(q.w + i + nb), V(entropy));
+    AcJacobian<V> a = jacobian_from(V(beta), Dir<V>::load(d.m[0].shift(nb), i), v::load<V>(q.u + i + nb), v::load<V>(q.v + i + nb),
+                                    v::load<V>(q.w + i + nb), d.jc[0].shift(nb), i);
     const V act(d.active[0]);
     a.split_matrix(V(double(s)), viscous_part(v::load<V>(d.r[0] + i + nb), a.rho), B);
     for (int r = 0; r < 4; ++r)

@@ -33,21 +33,30 @@ struct LineData {
   double* p(int c) { return f[std::size_t(c)].data() + 1; }
 };
 
-// Fields: 0-3 q, 4-7 Δq, 8-11 acc, 12 1/J (positive), 13-24 three metrics, 25-27 r_d.
+// Fields: 0-3 q, 4-7 Δq, 8-11 acc, 12 1/J (positive), 13-24 three metrics, 25-27 r_d, 28-39
+// the three directions' Jacobian coefficients (written by the kernel under test).
 struct Setup {
-  LineData d{28, 11};
+  LineData d{40, 11};
   Q4 q, dq, acc;
   Metric m[3];
+  JacCoeffs jc[3];
   Setup() {
     for (int i = -1; i <= LineData::n; ++i) d.p(12)[i] = 1.5 + 0.5 * d.p(12)[i];
     q = {d.p(0), d.p(1), d.p(2), d.p(3)};
     dq = {d.p(4), d.p(5), d.p(6), d.p(7)};
     acc = {d.p(8), d.p(9), d.p(10), d.p(11)};
     for (int dir = 0; dir < 3; ++dir) m[dir] = {d.p(13 + 4 * dir), d.p(14 + 4 * dir), d.p(15 + 4 * dir), d.p(16 + 4 * dir)};
+    for (int dir = 0; dir < 3; ++dir) jc[dir] = {{d.p(28 + 4 * dir), d.p(29 + 4 * dir), d.p(30 + 4 * dir), d.p(31 + 4 * dir)}};
     std::vector<double> jac(LineData::n + 2);
     for (int i = -1; i <= LineData::n; ++i) jac[std::size_t(i + 1)] = 1.0 / d.p(12)[i];
     for (int dir = 0; dir < 3; ++dir)   // r_d from the solver's own kernel: r ≥ ρ, as in use
       spectral_node(scalar{}, q.shift(-1), m[dir].shift(-1), jac.data(), 10.0, 0.01, d.p(25 + dir) - 1, LineData::n + 2);
+  }
+  // The coefficients as the sweep keeps them: i also at −1 and n (the recurrences' neighbours).
+  template <class Tag>
+  void jacobians(Tag tag) {
+    lusgs_block_jacobian_coeffs(tag, q.shift(-1), m[0].shift(-1), 10.0, 0.05, jc[0].shift(-1), LineData::n + 2);
+    for (int dir = 1; dir < 3; ++dir) lusgs_block_jacobian_coeffs(tag, q, m[dir], 10.0, 0.05, jc[dir], LineData::n);
   }
 };
 
@@ -71,7 +80,10 @@ void check_twins() {
     for (int t = 0; t < 2; ++t) {
       out[t].assign(4, std::vector<double>(n + LineData::slack, 0.25));
       Q4w acc{out[t][0].data(), out[t][1].data(), out[t][2].data(), out[t][3].data()};
-      auto run = [&](auto tag) { lusgs_block_neighbour(tag, sign, -sign, st.q, st.m[1], st.d.p(26), st.dq, 10.0, 0.05, acc, n); };
+      auto run = [&](auto tag) {
+        st.jacobians(tag);
+        lusgs_block_neighbour(tag, sign, -sign, st.q, st.m[1], st.d.p(26), st.jc[1], st.dq, 10.0, acc, n);
+      };
       if (t == 0) run(scalar{}); else run(Arch{});
     }
     EXPECT_LE(worst_rel(out[0], out[1]), 1e-12) << "lusgs_block_neighbour, sign " << sign;
@@ -87,10 +99,12 @@ void check_twins() {
         for (int e = 0; e < 4; ++e) c.b[e] = out[t][std::size_t(16 + e)].data();
         double* dinv[16];
         for (int e = 0; e < 16; ++e) dinv[e] = out[t][std::size_t(20 + e)].data();
-        const BlockDiag bd{{st.m[0], st.m[1], st.m[2]}, {st.d.p(25), st.d.p(26), st.d.p(27)}, {act0, 1.0, 1.0}, st.d.p(12), 0.01, 1.5};
+        const BlockDiag bd{{st.m[0], st.m[1], st.m[2]}, {st.d.p(25), st.d.p(26), st.d.p(27)}, {st.jc[0], st.jc[1], st.jc[2]},
+                           {act0, 1.0, 1.0}, st.d.p(12), 0.01, 1.5};
         auto run = [&](auto tag) {
-          lusgs_block_diag_inverse(tag, st.q, bd, 10.0, 0.05, dinv, n);
-          lusgs_block_line_coeffs(tag, s, from_dq, st.q, bd, dinv, st.acc, st.dq, 10.0, 0.05, c, n);
+          st.jacobians(tag);
+          lusgs_block_diag_inverse(tag, st.q, bd, 10.0, dinv, n);
+          lusgs_block_line_coeffs(tag, s, from_dq, st.q, bd, dinv, st.acc, st.dq, 10.0, c, n);
         };
         if (t == 0) run(scalar{}); else run(Arch{});
       }
@@ -127,6 +141,26 @@ TEST(LusgsBlock, SplitMatchesRightHandSideAbsJacobian) {
     EXPECT_NEAR(yp[r] - ym[r], out[r] - out[4 + r], 1e-15) << r;
     EXPECT_NEAR(yp[r], out[r], 1e-15) << r;   // and ½(A + |A|)x is ΔE⁺
     EXPECT_NEAR(M[4 * r] * x[0] + M[4 * r + 1] * x[1] + M[4 * r + 2] * x[2] + M[4 * r + 3] * x[3], yp[r], 1e-15) << r;
+  }
+}
+
+TEST(LusgsBlock, JacobianFromKeptCoefficientsIsTheFreshOne) {
+  // The sweeps build each node's Jacobian from the coefficients kept in the first forward sweep
+  // (JacCoeffs): its split matrix must be the one the eigenvalues give afresh, on a moving grid
+  // with the entropy bound active (|U| < δρ) and not.
+  for (double ent : {0.05, 0.9}) {
+    double q[4] = {0.2, 0.35, -0.15, 0.4}, sx = 0.6, sy = -0.25, sz = 0.7, stt = -0.3;
+    double a0, a1, a2, rho, cs[4] = {sx, sy, sz, stt};
+    Metric m{&cs[0], &cs[1], &cs[2], &cs[3]};
+    JacCoeffs jc{{&a0, &a1, &a2, &rho}};
+    lusgs_block_jacobian_coeffs(scalar{}, Q4{&q[0], &q[1], &q[2], &q[3]}, m, 10.0, ent, jc, 1);
+    const Dir<double> S{sx, sy, sz, stt};
+    AcJacobian<double> fresh(10.0, S, q[1], q[2], q[3], ent), kept = jacobian_from(10.0, S, q[1], q[2], q[3], jc, 0);
+    double F[16], K[16];
+    fresh.split_matrix(-1.0, 0.125, F);
+    kept.split_matrix(-1.0, 0.125, K);
+    for (int e = 0; e < 16; ++e) EXPECT_DOUBLE_EQ(K[e], F[e]) << e << ", entropy " << ent;
+    EXPECT_DOUBLE_EQ(kept.rho, fresh.rho);
   }
 }
 
