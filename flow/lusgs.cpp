@@ -5,6 +5,7 @@
 // block split, solver.sweeps > 1 adds symmetric block Gauss–Seidel sweeps (docs/numerics.md).
 #include <algorithm>
 #include <array>
+#include <type_traits>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -21,42 +22,49 @@ namespace {
 // Per-thread buffers: the accumulated neighbour terms and the recurrence coefficients of a
 // line, and (block split) D⁻¹ and the three directions' Jacobian coefficients of every line of
 // the chunk the thread sweeps — a chunk is swept start to end by one task, so the buffer never
-// mixes chunks.
+// mixes chunks. T: the precision the split's left-hand side computes in (double for the scalar
+// split, float for the block split: kernels/lusgs_K.hpp), W its SIMD lanes.
+template <class T>
 struct Line {
-  aligned_vector buf, dinv, jac;
-  Q4w acc;
-  LineCoeffs c;
+  using vec = std::vector<T, xsimd::aligned_allocator<T, 64>>;
+  static constexpr long W = long(std::is_same_v<T, float> ? fsimd_width : simd_width);
+  vec buf, dinv, jac;
+  std::conditional_t<std::is_same_v<T, float>, Q4fw, Q4w> acc;
+  LineCoeffsT<T> c;
   long ld = 0, lj = 0;
   void ensure(long ld_, long lines_dinv) {
-    ld = ld_ + long(simd_width);   // the padded SIMD lanes of a line (kernels/lusgs_K.hpp)
-    lj = ld + 2 * long(simd_width);   // the i coefficients also at i = −1 and n, from an aligned origin
-    if (long(buf.size()) < 24 * ld) buf.assign(std::size_t(24 * ld), 0.0);
-    if (long(dinv.size()) < 16 * ld * lines_dinv) dinv.assign(std::size_t(16 * ld * lines_dinv), 0.0);
-    if (long(jac.size()) < 12 * lj * lines_dinv) jac.assign(std::size_t(12 * lj * lines_dinv), 0.0);
-    double* p = buf.data();
+    ld = ld_ + W;         // the padded SIMD lanes of a line (kernels/lusgs_K.hpp)
+    lj = ld + 2 * W;      // the i coefficients also at i = −1 and n, from an aligned origin
+    if (long(buf.size()) < 24 * ld) buf.assign(std::size_t(24 * ld), T(0));
+    if (long(dinv.size()) < 16 * ld * lines_dinv) dinv.assign(std::size_t(16 * ld * lines_dinv), T(0));
+    if (long(jac.size()) < 12 * lj * lines_dinv) jac.assign(std::size_t(12 * lj * lines_dinv), T(0));
+    T* p = buf.data();
     acc = {p, p + ld, p + 2 * ld, p + 3 * ld};
     for (int e = 0; e < 16; ++e) c.m[e] = p + (4 + e) * ld;
     for (int e = 0; e < 4; ++e) c.b[e] = p + (20 + e) * ld;
   }
-  void dinv_line(long line, double* out[16]) {
+  void dinv_line(long line, T* out[16]) {
     for (int e = 0; e < 16; ++e) out[e] = dinv.data() + (16 * line + e) * ld;
   }
   JacCoeffs jac_line(long line, int d) {
-    double* p = jac.data() + (12 * line + 4 * d) * lj + long(simd_width);
+    static_assert(std::is_same_v<T, float>, "the Jacobian coefficients are the block split's");
+    T* p = jac.data() + (12 * line + 4 * d) * lj + W;
     return {{p, p + lj, p + 2 * lj, p + 3 * lj}};
   }
 };
 
-Line& thread_line() {
-  static tbb::enumerable_thread_specific<Line> tls;
+template <class T>
+Line<T>& thread_line() {
+  static tbb::enumerable_thread_specific<Line<T>> tls;
   return tls.local();
 }
 
 // One chunk as its task sees it: the block, the j-k range and the thread's line buffers.
+template <class T>
 struct Chunk {
   Block& b;
   const FlowParams& prm;
-  Line& line;
+  Line<T>& line;
   int klo, khi, jlo, jhi;
   std::size_t n;   // nodes of a line (solved i range)
   long lines() const { return long(khi - klo) * (jhi - jlo); }
@@ -71,6 +79,8 @@ struct Chunk {
 // ScalarSplit: Ã± = ½(A ± r I) and the scalar D = (1 + 1/CFL) Σ_d r_d [+ b0 (1/J)/Δt] (kernels/lusgs_K.hpp).
 class ScalarSplit {
  public:
+  using T = double;
+  using Chunk = flow::Chunk<T>;
   static constexpr bool gauss_seidel = false;   // the scalar-split kernels have no GS form
   ScalarSplit(const Block& b, const FlowParams& prm, const TimeTerm& tt)
       : diag0_{{b.r[0], b.r[1], b.r[2]}, b.geo[1], 1.0 + 1.0 / prm.cfl, tt.b0} {}
@@ -84,7 +94,7 @@ class ScalarSplit {
   // The recurrence of the line at o from acc (direction s: +1 forward, −1 backward).
   void coeffs(Chunk& c, int s, bool /*from_dq*/, bool /*first*/, int /*j*/, int /*k*/, long o) const {
     Block& b = c.b;
-    const Q4w& acc = c.line.acc;
+    const auto& acc = c.line.acc;
     LusgsDiag d = diag0_;
     for (auto& r : d.r) r += o;
     d.vol += o;
@@ -102,6 +112,8 @@ class ScalarSplit {
 // and the last bits of Δq change.
 class BlockSplit {
  public:
+  using T = float;
+  using Chunk = flow::Chunk<T>;
   static constexpr bool gauss_seidel = true;
   BlockSplit(const Block& b, const FlowParams& prm, const TimeTerm& tt)
       : act_{double(direction_active(b, 0)), double(direction_active(b, 1)), double(direction_active(b, 2))},
@@ -119,12 +131,12 @@ class BlockSplit {
   // (first), then reused: every neighbour a sweep reads was swept forward before it.
   [[gnu::noipa]] void coeffs(Chunk& c, int s, bool from_dq, bool first, int j, int k, long o) const {
     Block& b = c.b;
-    const Q4w& acc = c.line.acc;
+    const auto& acc = c.line.acc;
     const long line = c.line_index(j, k);
     const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
                        {c.line.jac_line(line, 0), c.line.jac_line(line, 1), c.line.jac_line(line, 2)},
                        {act_[0], act_[1], act_[2]}, b.geo[1] + o, inv_cfl_, b0_};
-    double* dinv[16];
+    float* dinv[16];
     c.line.dinv_line(line, dinv);
     if (first) {
       // i: the line and its two ends' neighbours (i = −1, n), which the recurrences couple to
@@ -133,8 +145,7 @@ class BlockSplit {
         if (act_[d] != 0.0) lusgs_block_jacobian_coeffs(arch{}, b.qv(b.q, o), b.metric(d, o), c.prm.beta, c.prm.entropy, bd.jc[d], c.n);
       lusgs_block_diag_inverse(arch{}, b.qv(b.q, o), bd, c.prm.beta, dinv, c.n);
     }
-    lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, Q4{acc.p, acc.u, acc.v, acc.w}, b.qv(b.dq, o), c.prm.beta,
-                            c.line.c, c.n);
+    lusgs_block_line_coeffs(arch{}, s, from_dq, b.qv(b.q, o), bd, dinv, Q4f(acc), b.qv(b.dq, o), c.prm.beta, c.line.c, c.n);
   }
 
  private:
@@ -156,9 +167,10 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
     int c0 = slo + int(long(shi - slo) * ci / nch), c1 = slo + int(long(shi - slo) * (ci + 1) / nch);
     const int klo = split == 2 ? c0 : b.lo[2], khi = split == 2 ? c1 : b.hi[2];
     const int jlo = split == 1 ? c0 : b.lo[1], jhi = split == 1 ? c1 : b.hi[1];
-    Chunk c{b, prm, thread_line(), klo, khi, jlo, jhi, n};
+    using T = typename Split::T;
+    typename Split::Chunk c{b, prm, thread_line<T>(), klo, khi, jlo, jhi, n};
     c.line.ensure(L.ld, Split::dinv_lines(c));
-    double* const A[4] = {c.line.acc.p, c.line.acc.u, c.line.acc.v, c.line.acc.w};
+    T* const A[4] = {c.line.acc.p, c.line.acc.u, c.line.acc.v, c.line.acc.w};
     // Overset: non-field nodes (holes, receivers) get dq = 0 after each line, so later lines
     // and q += dq see no correction there (within a line the i-coupling sees their transient
     // dq*, which changes only the LHS, i.e. convergence, never the converged answer).
@@ -171,8 +183,8 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
     auto minus_res = [&](long o) {
       for (int v = 0; v < 4; ++v) {
         const double* r = b.res[v] + o;
-        double* a = A[v];
-        for (std::size_t i = 0; i < n; ++i) a[i] = -r[i];
+        T* a = A[v];
+        for (std::size_t i = 0; i < n; ++i) a[i] = T(-r[i]);
       }
     };
     // The lower (+) or upper (−) j and k neighbours inside the chunk, weight w.
@@ -212,7 +224,7 @@ void sweep_chunks(Block& b, const FlowParams& prm, const Split& sp, int split, i
             if (act[0]) sp.neighbour(c, +1.0, 1.0, 0, o - 1, c.line_index(j, k), -1);
             lines_jk(-1.0, -1.0, j, k, o);
           } else {
-            for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, 0.0);
+            for (int v = 0; v < 4; ++v) std::fill(A[v], A[v] + n, T(0));
             lines_jk(-1.0, 1.0, j, k, o);
           }
           sp.coeffs(c, -1, !gs, false, j, k, o);

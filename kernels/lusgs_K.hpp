@@ -45,10 +45,13 @@ void lusgs_neighbour(Arch, double sign, Q4 q_nb, Metric m_nb, const double* r_nb
 // The coefficients are independent across i, so they are computed SIMD (lusgs_line_coeffs);
 // what stays scalar is a 4×4 mat-vec per node, whose dependency chain is four FMAs deep
 // instead of the whole Jacobian product.
-struct LineCoeffs {
-  double* m[16];   // M row-major, one line buffer per entry
-  double* b[4];
+template <class T>
+struct LineCoeffsT {
+  T* m[16];   // M row-major, one line buffer per entry
+  T* b[4];
 };
+using LineCoeffs = LineCoeffsT<double>;   // the scalar split's
+using LineCoeffsF = LineCoeffsT<float>;   // the block split's (single precision, below)
 
 template <class Arch>
 void lusgs_line_coeffs(Arch, int s, Q4 q, Metric mi, const LusgsDiag& d, Q4 acc, Q4 dq, double beta,
@@ -79,14 +82,16 @@ void lusgs_line_coeffs(Arch, int s, Q4 q, Metric mi, const LusgsDiag& d, Q4 acc,
   });
 }
 
-// dq_i = b_i + M_i dq_{i−s} along the line (scalar: the recurrence). dq just outside the line
-// (i = −1 forward, i = n backward) must be zero or a legitimately lagged value.
-inline void lusgs_line_solve(int s, const LineCoeffs& c, Q4w dq, std::size_t n) {
+// dq_i = b_i + M_i dq_{i−s} along the line (scalar: the recurrence, in double whatever the
+// coefficients' precision). dq just outside the line (i = −1 forward, i = n backward) must be
+// zero or a legitimately lagged value.
+template <class T>
+inline void lusgs_line_solve(int s, const LineCoeffsT<T>& c, Q4w dq, std::size_t n) {
   const long N = long(n);
   double xp = dq.p[s > 0 ? -1 : N], xu = dq.u[s > 0 ? -1 : N], xv = dq.v[s > 0 ? -1 : N], xw = dq.w[s > 0 ? -1 : N];
   for (long t = 0; t < N; ++t) {
     const long i = s > 0 ? t : N - 1 - t;
-    double const* const* m = c.m;
+    T const* const* m = c.m;
     double yp = c.b[0][i] + m[0][i] * xp + m[1][i] * xu + m[2][i] * xv + m[3][i] * xw;
     double yu = c.b[1][i] + m[4][i] * xp + m[5][i] * xu + m[6][i] * xv + m[7][i] * xw;
     double yv = c.b[2][i] + m[8][i] * xp + m[9][i] * xu + m[10][i] * xv + m[11][i] * xw;
@@ -139,7 +144,7 @@ inline void inverse4(const V m[16], V inv[16]) {
 // three divisions each) for three distinct ones. They are computed once per pseudo-iteration
 // (lusgs_block_jacobian_coeffs, in the first forward sweep) and read by the other kernels.
 struct JacCoeffs {
-  double* a[4];   // a0, a1, a2, ρ
+  float* a[4];   // a0, a1, a2, ρ
   JacCoeffs shift(long o) const { return {{a[0] + o, a[1] + o, a[2] + o, a[3] + o}}; }
 };
 
@@ -150,7 +155,7 @@ inline AcJacobian<V> jacobian_from(V beta, const Dir<V>& S, V u, V vv, V w, cons
 
 template <class Arch>
 void lusgs_block_jacobian_coeffs(Arch, Q4 q, Metric m, double beta, double entropy, JacCoeffs out, std::size_t n) {
-  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const AcJacobian<V> a(V(beta), Dir<V>::load(m, i), v::load<V>(q.u + i), v::load<V>(q.v + i), v::load<V>(q.w + i), V(entropy));
     v::store(out.a[0] + i, a.a0); v::store(out.a[1] + i, a.a1); v::store(out.a[2] + i, a.a2); v::store(out.a[3] + i, a.rho);
@@ -162,8 +167,8 @@ void lusgs_block_jacobian_coeffs(Arch, Q4 q, Metric m, double beta, double entro
 // node); w = ±1.
 template <class Arch>
 void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_nb, const double* r_nb, JacCoeffs jc_nb, Q4 dq_nb,
-                           double beta, Q4w acc, std::size_t n) {
-  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
+                           double beta, Q4fw acc, std::size_t n) {
+  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V sg(sign), wt(weight);
     AcJacobian<V> a = jacobian_from(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i),
@@ -188,8 +193,8 @@ struct BlockDiag {
 // and reused by every sweep (D depends on q^m only). D = Σ_d (2·½|A_d| + 2ν_d) + (1/CFL) Σ r_d
 // + (b0/Δt)/J on the momentum rows. The low-dissipation convection's D ≤ |A| keeps this operator.
 template <class Arch>
-void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, double* const dinv[16], std::size_t n) {
-  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
+void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, float* const dinv[16], std::size_t n) {
+  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V b(beta), zero(0.0);
     V u = v::load<V>(q.u + i), vv = v::load<V>(q.v + i), w = v::load<V>(q.w + i);
@@ -215,10 +220,10 @@ void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, doubl
 //   i.e. M = D⁻¹ [½(s A + |A|) + ν I]_{i−s} (i-direction terms of d);
 //   b = D⁻¹ acc, or b = dq*_i − D⁻¹ acc for the LU-SGS backward sweep (from_dq).
 template <class Arch>
-void lusgs_block_line_coeffs(Arch, int s, bool from_dq, Q4 q, const BlockDiag& d, const double* const dinv[16], Q4 acc,
-                             Q4 dq, double beta, const LineCoeffs& c, std::size_t n) {
+void lusgs_block_line_coeffs(Arch, int s, bool from_dq, Q4 q, const BlockDiag& d, const float* const dinv[16], Q4f acc,
+                             Q4 dq, double beta, const LineCoeffsF& c, std::size_t n) {
   const long nb = -s;
-  simd_for_padded<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     V Di[16], B[16];
     for (int e = 0; e < 16; ++e) Di[e] = v::load<V>(dinv[e] + i);

@@ -7,6 +7,11 @@
 #include <cmath>
 #include <cstddef>
 
+#include <type_traits>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 #include <xsimd/xsimd.hpp>
 
 namespace flapsim::kernels {
@@ -32,22 +37,68 @@ template <class Arch> using vec_t = typename vec_of<Arch>::type;
 template <class Arch> inline constexpr std::size_t width_of = vec_t<Arch>::size;
 template <> inline constexpr std::size_t width_of<scalar> = 1;
 
-// Uniform load/store/math for batches and doubles, so one kernel body serves both.
+// Single precision over the same registers (twice the lanes): the block LU-SGS left-hand side
+// computes in it (docs/numerics.md "The implicit operator"), reading the double fields converted.
+template <class Arch> struct fvec_of { using type = xsimd::batch<float, Arch>; };
+template <> struct fvec_of<scalar> { using type = float; };
+template <class Arch> using fvec_t = typename fvec_of<Arch>::type;
+inline constexpr std::size_t fsimd_width = xsimd::batch<float, arch>::size;
+
+// W float lanes from W consecutive doubles (rounded to nearest).
+template <class A>
+inline xsimd::batch<float, A> load_float_from(const double* p) {
+  using VF = xsimd::batch<float, A>;
+#if defined(__AVX512F__)
+  if constexpr (VF::size == 16) {
+    const __m256 lo = _mm512_cvtpd_ps(_mm512_loadu_pd(p)), hi = _mm512_cvtpd_ps(_mm512_loadu_pd(p + 8));
+    return VF(_mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(lo)), _mm256_castps_pd(hi), 1)));
+  } else
+#endif
+#if defined(__AVX__)
+  if constexpr (VF::size == 8) {
+    const __m128 lo = _mm256_cvtpd_ps(_mm256_loadu_pd(p)), hi = _mm256_cvtpd_ps(_mm256_loadu_pd(p + 4));
+    return VF(_mm256_set_m128(hi, lo));
+  } else
+#endif
+  {
+    alignas(64) float t[VF::size];
+    for (std::size_t k = 0; k < VF::size; ++k) t[k] = float(p[k]);
+    return VF::load_aligned(t);
+  }
+}
+
+template <class T> struct is_float_batch : std::false_type {};
+template <class A> struct is_float_batch<xsimd::batch<float, A>> : std::true_type {};
+
+// Uniform load/store/math for batches and scalars, so one kernel body serves both; a float
+// value (batch or scalar) loads from double storage by conversion.
 namespace v {
 template <class V> inline V load(const double* p) {
   if constexpr (std::is_same_v<V, double>) return *p;
+  else if constexpr (std::is_same_v<V, float>) return float(*p);
+  else if constexpr (is_float_batch<V>::value) return load_float_from<typename V::arch_type>(p);
+  else return V::load_unaligned(p);
+}
+template <class V> inline V load(const float* p) {
+  if constexpr (std::is_same_v<V, float>) return *p;
   else return V::load_unaligned(p);
 }
 inline void store(double* p, double x) { *p = x; }
+inline void store(float* p, float x) { *p = x; }
 template <class A> inline void store(double* p, const xsimd::batch<double, A>& x) { x.store_unaligned(p); }
+template <class A> inline void store(float* p, const xsimd::batch<float, A>& x) { x.store_unaligned(p); }
 inline double sqrt(double x) { return std::sqrt(x); }
-template <class A> inline auto sqrt(const xsimd::batch<double, A>& x) { return xsimd::sqrt(x); }
+inline float sqrt(float x) { return std::sqrt(x); }
+template <class T, class A> inline auto sqrt(const xsimd::batch<T, A>& x) { return xsimd::sqrt(x); }
 inline double abs(double x) { return std::fabs(x); }
-template <class A> inline auto abs(const xsimd::batch<double, A>& x) { return xsimd::abs(x); }
+inline float abs(float x) { return std::fabs(x); }
+template <class T, class A> inline auto abs(const xsimd::batch<T, A>& x) { return xsimd::abs(x); }
 inline double max(double a, double b) { return a > b ? a : b; }
 inline double min(double a, double b) { return a < b ? a : b; }
-template <class A> inline auto min(const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b) { return xsimd::min(a, b); }
-template <class A> inline auto max(const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b) { return xsimd::max(a, b); }
+inline float max(float a, float b) { return a > b ? a : b; }
+inline float min(float a, float b) { return a < b ? a : b; }
+template <class T, class A> inline auto min(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) { return xsimd::min(a, b); }
+template <class T, class A> inline auto max(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) { return xsimd::max(a, b); }
 inline double hmax(double a) { return a; }
 template <class A> inline double hmax(const xsimd::batch<double, A>& a) {
   alignas(64) double t[xsimd::batch<double, A>::size];
@@ -85,6 +136,17 @@ inline void simd_for_padded(std::size_t n, F&& body) {
     for (std::size_t i = 0; i < n; ++i) body(0.0, i);
   } else {
     using B = vec_t<Arch>;
+    for (std::size_t i = 0; i < n; i += B::size) body(B{}, i);
+  }
+}
+
+// simd_for_padded over float lanes (round_up(n, 2W) entries; the scalar twin runs floats over n).
+template <class Arch, class F>
+inline void simd_for_padded_f(std::size_t n, F&& body) {
+  if constexpr (std::is_same_v<Arch, scalar>) {
+    for (std::size_t i = 0; i < n; ++i) body(0.0f, i);
+  } else {
+    using B = fvec_t<Arch>;
     for (std::size_t i = 0; i < n; i += B::size) body(B{}, i);
   }
 }

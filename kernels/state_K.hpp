@@ -32,14 +32,25 @@ struct Metric {
   Metric shift(long o) const { return {sx + o, sy + o, sz + o, st + o}; }
 };
 
-// q = (p, u, v, w) at one batch of nodes.
+// The same four in single precision: the block LU-SGS's line buffers (kernels/lusgs_K.hpp).
+struct Q4f {
+  const float* p; const float* u; const float* v; const float* w;
+};
+struct Q4fw {
+  float* p; float* u; float* v; float* w;
+  operator Q4f() const { return {p, u, v, w}; }
+};
+
+// q = (p, u, v, w) at one batch of nodes (loaded from any of the pointer bundles above).
 template <class V>
 struct State {
   V p, u, v, w;
-  static State load(Q4 q, std::size_t i) {
+  template <class P>
+  static State load(P q, std::size_t i) {
     return {v::load<V>(q.p + i), v::load<V>(q.u + i), v::load<V>(q.v + i), v::load<V>(q.w + i)};
   }
-  void store(Q4w q, std::size_t i) const {
+  template <class P>
+  void store(P q, std::size_t i) const {
     v::store(q.p + i, p); v::store(q.u + i, u); v::store(q.v + i, v); v::store(q.w + i, w);
   }
 };

@@ -33,20 +33,26 @@ struct LineData {
   double* p(int c) { return f[std::size_t(c)].data() + 1; }
 };
 
-// Fields: 0-3 q, 4-7 Δq, 8-11 acc, 12 1/J (positive), 13-24 three metrics, 25-27 r_d, 28-39
-// the three directions' Jacobian coefficients (written by the kernel under test).
+// Fields: 0-3 q, 4-7 Δq, 8-11 acc, 12 1/J (positive), 13-24 three metrics, 25-27 r_d; in single
+// precision, as the block sweep keeps them: acc and the three directions' Jacobian coefficients
+// (written by the kernel under test), indexed −1 … n + slack.
 struct Setup {
-  LineData d{40, 11};
-  Q4 q, dq, acc;
+  LineData d{28, 11};
+  Q4 q, dq;
+  Q4f acc;
   Metric m[3];
   JacCoeffs jc[3];
+  std::vector<std::vector<float>> f = std::vector<std::vector<float>>(16, std::vector<float>(LineData::n + 2 + LineData::slack, 0.0f));
+  float* pf(int c) { return f[std::size_t(c)].data() + 1; }
   Setup() {
     for (int i = -1; i <= LineData::n; ++i) d.p(12)[i] = 1.5 + 0.5 * d.p(12)[i];
     q = {d.p(0), d.p(1), d.p(2), d.p(3)};
     dq = {d.p(4), d.p(5), d.p(6), d.p(7)};
-    acc = {d.p(8), d.p(9), d.p(10), d.p(11)};
+    for (int c = 0; c < 4; ++c)
+      for (int i = -1; i <= LineData::n; ++i) pf(c)[i] = float(d.p(8 + c)[i]);
+    acc = {pf(0), pf(1), pf(2), pf(3)};
     for (int dir = 0; dir < 3; ++dir) m[dir] = {d.p(13 + 4 * dir), d.p(14 + 4 * dir), d.p(15 + 4 * dir), d.p(16 + 4 * dir)};
-    for (int dir = 0; dir < 3; ++dir) jc[dir] = {{d.p(28 + 4 * dir), d.p(29 + 4 * dir), d.p(30 + 4 * dir), d.p(31 + 4 * dir)}};
+    for (int dir = 0; dir < 3; ++dir) jc[dir] = JacCoeffs{{pf(4 + 4 * dir), pf(5 + 4 * dir), pf(6 + 4 * dir), pf(7 + 4 * dir)}};
     std::vector<double> jac(LineData::n + 2);
     for (int i = -1; i <= LineData::n; ++i) jac[std::size_t(i + 1)] = 1.0 / d.p(12)[i];
     for (int dir = 0; dir < 3; ++dir)   // r_d from the solver's own kernel: r ≥ ρ, as in use
@@ -61,43 +67,50 @@ struct Setup {
 };
 
 // Over the line's n nodes (the padded lanes past it are scratch).
-double worst_rel(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
+template <class T>
+double worst_rel(const std::vector<std::vector<T>>& a, const std::vector<std::vector<T>>& b) {
   double m = 0, s = 0;
   for (std::size_t c = 0; c < a.size(); ++c)
     for (std::size_t i = 0; i < std::size_t(LineData::n); ++i) {
-      m = std::max(m, std::fabs(a[c][i] - b[c][i]));
-      s = std::max(s, std::fabs(a[c][i]));
+      m = std::max(m, std::fabs(double(a[c][i]) - double(b[c][i])));
+      s = std::max(s, std::fabs(double(a[c][i])));
     }
   return m / s;
 }
+
+// The block kernels compute in single precision (ε = 6e-8), SIMD and scalar twin alike; they differ
+// by where GCC fuses products into FMAs: at most half an ulp per operation along chains of about
+// 40 operations (the Sylvester coefficients, the 4×4 inverse, the product M = D⁻¹ Â), times the
+// inverse's condition (≲ 4 on this data): 1e-5 (measured: 0.5–3e-7).
+constexpr double float_twin_tol = 1e-5;
 
 template <class Arch>
 void check_twins() {
   Setup st;
   const std::size_t n = LineData::n;
   for (double sign : {+1.0, -1.0}) {
-    std::vector<std::vector<double>> out[2];
+    std::vector<std::vector<float>> out[2];
     for (int t = 0; t < 2; ++t) {
-      out[t].assign(4, std::vector<double>(n + LineData::slack, 0.25));
-      Q4w acc{out[t][0].data(), out[t][1].data(), out[t][2].data(), out[t][3].data()};
+      out[t].assign(4, std::vector<float>(n + LineData::slack, 0.25f));
+      Q4fw acc{out[t][0].data(), out[t][1].data(), out[t][2].data(), out[t][3].data()};
       auto run = [&](auto tag) {
         st.jacobians(tag);
         lusgs_block_neighbour(tag, sign, -sign, st.q, st.m[1], st.d.p(26), st.jc[1], st.dq, 10.0, acc, n);
       };
       if (t == 0) run(scalar{}); else run(Arch{});
     }
-    EXPECT_LE(worst_rel(out[0], out[1]), 1e-12) << "lusgs_block_neighbour, sign " << sign;
+    EXPECT_LE(worst_rel(out[0], out[1]), float_twin_tol) << "lusgs_block_neighbour, sign " << sign;
   }
   for (int s : {+1, -1})
     for (double act0 : {1.0, 0.0}) {
       const bool from_dq = s < 0 && act0 > 0;   // both forms of b
-      std::vector<std::vector<double>> out[2];
+      std::vector<std::vector<float>> out[2];
       for (int t = 0; t < 2; ++t) {   // outputs: M (16), b (4), D⁻¹ (16)
-        out[t].assign(36, std::vector<double>(n + LineData::slack, 0.0));
-        LineCoeffs c;
+        out[t].assign(36, std::vector<float>(n + LineData::slack, 0.0f));
+        LineCoeffsF c;
         for (int e = 0; e < 16; ++e) c.m[e] = out[t][std::size_t(e)].data();
         for (int e = 0; e < 4; ++e) c.b[e] = out[t][std::size_t(16 + e)].data();
-        double* dinv[16];
+        float* dinv[16];
         for (int e = 0; e < 16; ++e) dinv[e] = out[t][std::size_t(20 + e)].data();
         const BlockDiag bd{{st.m[0], st.m[1], st.m[2]}, {st.d.p(25), st.d.p(26), st.d.p(27)}, {st.jc[0], st.jc[1], st.jc[2]},
                            {act0, 1.0, 1.0}, st.d.p(12), 0.01, 1.5};
@@ -108,7 +121,7 @@ void check_twins() {
         };
         if (t == 0) run(scalar{}); else run(Arch{});
       }
-      EXPECT_LE(worst_rel(out[0], out[1]), 1e-12) << "lusgs_block_diag_inverse + line_coeffs, s " << s << ", i active " << act0;
+      EXPECT_LE(worst_rel(out[0], out[1]), float_twin_tol) << "lusgs_block_diag_inverse + line_coeffs, s " << s << ", i active " << act0;
     }
 }
 
@@ -146,21 +159,23 @@ TEST(LusgsBlock, SplitMatchesRightHandSideAbsJacobian) {
 
 TEST(LusgsBlock, JacobianFromKeptCoefficientsIsTheFreshOne) {
   // The sweeps build each node's Jacobian from the coefficients kept in the first forward sweep
-  // (JacCoeffs): its split matrix must be the one the eigenvalues give afresh, on a moving grid
-  // with the entropy bound active (|U| < δρ) and not.
-  for (double ent : {0.05, 0.9}) {
-    double q[4] = {0.2, 0.35, -0.15, 0.4}, sx = 0.6, sy = -0.25, sz = 0.7, stt = -0.3;
-    double a0, a1, a2, rho, cs[4] = {sx, sy, sz, stt};
+  // (JacCoeffs, single precision like the whole block left-hand side): its split matrix must be
+  // the one the eigenvalues give afresh, on a moving grid with the entropy bound active (|U| < δρ)
+  // and not.
+  for (float ent : {0.05f, 0.9f}) {
+    double q[4] = {0.2, 0.35, -0.15, 0.4}, cs[4] = {0.6, -0.25, 0.7, -0.3};
+    float a0, a1, a2, rho;
     Metric m{&cs[0], &cs[1], &cs[2], &cs[3]};
     JacCoeffs jc{{&a0, &a1, &a2, &rho}};
     lusgs_block_jacobian_coeffs(scalar{}, Q4{&q[0], &q[1], &q[2], &q[3]}, m, 10.0, ent, jc, 1);
-    const Dir<double> S{sx, sy, sz, stt};
-    AcJacobian<double> fresh(10.0, S, q[1], q[2], q[3], ent), kept = jacobian_from(10.0, S, q[1], q[2], q[3], jc, 0);
-    double F[16], K[16];
-    fresh.split_matrix(-1.0, 0.125, F);
-    kept.split_matrix(-1.0, 0.125, K);
-    for (int e = 0; e < 16; ++e) EXPECT_DOUBLE_EQ(K[e], F[e]) << e << ", entropy " << ent;
-    EXPECT_DOUBLE_EQ(kept.rho, fresh.rho);
+    const Dir<float> S{float(cs[0]), float(cs[1]), float(cs[2]), float(cs[3])};
+    AcJacobian<float> fresh(10.0f, S, float(q[1]), float(q[2]), float(q[3]), ent),
+        kept = jacobian_from(10.0f, S, float(q[1]), float(q[2]), float(q[3]), jc, 0);
+    float F[16], K[16];
+    fresh.split_matrix(-1.0f, 0.125f, F);
+    kept.split_matrix(-1.0f, 0.125f, K);
+    for (int e = 0; e < 16; ++e) EXPECT_FLOAT_EQ(K[e], F[e]) << e << ", entropy " << ent;
+    EXPECT_FLOAT_EQ(kept.rho, fresh.rho);
   }
 }
 
