@@ -110,6 +110,9 @@ inline void lusgs_line_solve(int s, const LineCoeffsT<T>& c, Q4w dq, std::size_t
 //   D   = Σ_d (|A_d| + 2ν_d I) + (1/CFL) Σ_d r_d I  [+ b0 (1/J)/Δt on the momentum rows]
 // which is the diagonal block of the first-order upwind Jacobian (docs/numerics.md §7.1 with node
 // Jacobians, §7.4); D is a 4×4 block per node, inverted in the line coefficients.
+// These kernels compute in single precision over float lanes (simd_for_padded_f: twice the lanes
+// of the double kernels), the double fields read converted, the line buffers float: the operator
+// only preconditions the double residual (docs/numerics.md "The implicit operator").
 
 // |A|, its coefficients and the split matrix ½(s A + |A|) + σ I are AcJacobian
 // (kernels/ac_jacobian_K.hpp), the same the right-hand side's flux uses.
