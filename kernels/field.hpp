@@ -22,7 +22,10 @@ struct Layout {
   Layout() = default;
   Layout(int ni_, int nj_, int nk_) : ni(ni_), nj(nj_), nk(nk_) {
     // a multiple of 8 with room for the padded SIMD lanes of a whole line (simd_for_padded):
-    // round_up(ni, 8) nodes plus the ghosts, so a line's last batch stays in its own storage
+    // round_up(ni, 8) nodes plus the ghosts, so a double line's last batch stays in its own
+    // storage. The block LU-SGS's 16 float lanes (AVX-512) may read up to 16 entries past it,
+    // into the next line's ghosts: still inside the array, since every solved line is followed by
+    // ng ghost lines (ng · ld ≥ 16 entries), and the lanes read there are never used.
     ld = ((((ni + 7) / 8) * 8 + 2 * ng + 7) / 8) * 8;
     sk = ld * (nj + 2 * ng);
     size = sk * (nk + 2 * ng);

@@ -8,9 +8,10 @@
 // Vectorisation: in the k-outer, j-middle, i-inner sweep the j- and k-neighbour terms of a
 // whole i-line are known before the line starts, so they are SIMD over i (lusgs_neighbour);
 // only the i-recurrence is scalar (lusgs_line_forward / _backward).
-// Every kernel here runs whole SIMD batches over round_up(n, W) nodes (simd_for_padded): the
-// line buffers it writes (acc, the recurrence coefficients, D⁻¹) need that many entries, and its
-// field reads run into the line's ghosts and padding; the extra lanes are never read.
+// Every kernel here runs whole SIMD batches over round_up(n, W) nodes (simd_for_padded; W of its
+// precision, 16 float lanes for the block split on AVX-512): the line buffers it writes (acc, the
+// recurrence coefficients, D⁻¹) need that many entries, and its field reads run into the line's
+// ghosts and padding (kernels/field.hpp); the extra lanes are never read.
 #include <cstddef>
 
 #include "kernels/ac_jacobian_K.hpp"
@@ -110,9 +111,9 @@ inline void lusgs_line_solve(int s, const LineCoeffsT<T>& c, Q4w dq, std::size_t
 //   D   = Σ_d (|A_d| + 2ν_d I) + (1/CFL) Σ_d r_d I  [+ b0 (1/J)/Δt on the momentum rows]
 // which is the diagonal block of the first-order upwind Jacobian (docs/numerics.md §7.1 with node
 // Jacobians, §7.4); D is a 4×4 block per node, inverted in the line coefficients.
-// These kernels compute in single precision over float lanes (simd_for_padded_f: twice the lanes
-// of the double kernels), the double fields read converted, the line buffers float: the operator
-// only preconditions the double residual (docs/numerics.md "The implicit operator").
+// These kernels compute in single precision over float lanes (simd_for_padded<Arch, float>: twice
+// the lanes of the double kernels), the double fields read converted, the line buffers float: the
+// operator only preconditions the double residual (docs/numerics.md "The implicit operator").
 
 // |A|, its coefficients and the split matrix ½(s A + |A|) + σ I are AcJacobian
 // (kernels/ac_jacobian_K.hpp), the same the right-hand side's flux uses.
@@ -158,7 +159,7 @@ inline AcJacobian<V> jacobian_from(V beta, const Dir<V>& S, V u, V vv, V w, cons
 
 template <class Arch>
 void lusgs_block_jacobian_coeffs(Arch, Q4 q, Metric m, double beta, double entropy, JacCoeffs out, std::size_t n) {
-  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch, float>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const AcJacobian<V> a(V(beta), Dir<V>::load(m, i), v::load<V>(q.u + i), v::load<V>(q.v + i), v::load<V>(q.w + i), V(entropy));
     v::store(out.a[0] + i, a.a0); v::store(out.a[1] + i, a.a1); v::store(out.a[2] + i, a.a2); v::store(out.a[3] + i, a.rho);
@@ -171,7 +172,7 @@ void lusgs_block_jacobian_coeffs(Arch, Q4 q, Metric m, double beta, double entro
 template <class Arch>
 void lusgs_block_neighbour(Arch, double sign, double weight, Q4 q_nb, Metric m_nb, const double* r_nb, JacCoeffs jc_nb, Q4 dq_nb,
                            double beta, Q4fw acc, std::size_t n) {
-  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch, float>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V sg(sign), wt(weight);
     AcJacobian<V> a = jacobian_from(V(beta), Dir<V>::load(m_nb, i), v::load<V>(q_nb.u + i), v::load<V>(q_nb.v + i),
@@ -197,7 +198,7 @@ struct BlockDiag {
 // + (b0/Δt)/J on the momentum rows. The low-dissipation convection's D ≤ |A| keeps this operator.
 template <class Arch>
 void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, float* const dinv[16], std::size_t n) {
-  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch, float>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     const V b(beta), zero(0.0);
     V u = v::load<V>(q.u + i), vv = v::load<V>(q.v + i), w = v::load<V>(q.w + i);
@@ -226,7 +227,7 @@ template <class Arch>
 void lusgs_block_line_coeffs(Arch, int s, bool from_dq, Q4 q, const BlockDiag& d, const float* const dinv[16], Q4f acc,
                              Q4 dq, double beta, const LineCoeffsF& c, std::size_t n) {
   const long nb = -s;
-  simd_for_padded_f<Arch>(n, [&](auto tag, std::size_t i) {
+  simd_for_padded<Arch, float>(n, [&](auto tag, std::size_t i) {
     using V = decltype(tag);
     V Di[16], B[16];
     for (int e = 0; e < 16; ++e) Di[e] = v::load<V>(dinv[e] + i);

@@ -31,18 +31,16 @@ struct scalar {};   // architecture tag of the scalar twins
 const char* simd_arch_name();
 
 // The value type a kernel computes with for a given architecture tag.
-template <class Arch> struct vec_of { using type = xsimd::batch<double, Arch>; };
-template <> struct vec_of<scalar> { using type = double; };
-template <class Arch> using vec_t = typename vec_of<Arch>::type;
+// T = float: single precision over the same registers (twice the lanes), which the block LU-SGS
+// left-hand side computes in (docs/numerics.md "The implicit operator"), reading the double
+// fields converted.
+template <class Arch, class T = double> struct vec_of { using type = xsimd::batch<T, Arch>; };
+template <class T> struct vec_of<scalar, T> { using type = T; };
+template <class Arch, class T = double> using vec_t = typename vec_of<Arch, T>::type;
 template <class Arch> inline constexpr std::size_t width_of = vec_t<Arch>::size;
 template <> inline constexpr std::size_t width_of<scalar> = 1;
 
-// Single precision over the same registers (twice the lanes): the block LU-SGS left-hand side
-// computes in it (docs/numerics.md "The implicit operator"), reading the double fields converted.
-template <class Arch> struct fvec_of { using type = xsimd::batch<float, Arch>; };
-template <> struct fvec_of<scalar> { using type = float; };
-template <class Arch> using fvec_t = typename fvec_of<Arch>::type;
-inline constexpr std::size_t fsimd_width = xsimd::batch<float, arch>::size;
+inline constexpr std::size_t fsimd_width = vec_t<arch, float>::size;
 
 // W float lanes from W consecutive doubles (rounded to nearest).
 template <class A>
@@ -125,28 +123,19 @@ inline void simd_for(std::size_t n, F&& body) {
 // round_up(n, W) of the build's SIMD width: the entries simd_for_padded touches.
 inline constexpr std::size_t padded_count(std::size_t n) { return (n + simd_width - 1) / simd_width * simd_width; }
 
-// Runs body(V{}, i) over i in [0, round_up(n, W)) in full SIMD batches: no scalar tail, whose
-// per-node cost is that of a whole batch (a 62-node line: 7 batches and 6 scalar passes). The
-// caller guarantees that every array the body reads or writes holds round_up(n, W) entries from
-// its start and that nothing reads the extra lanes' results (line buffers with slack; field
-// reads that run into the ghosts and padding of the line). The scalar twin runs over n.
-template <class Arch, class F>
+// Runs body(V{}, i) over i in [0, round_up(n, W)) in full SIMD batches of T (W lanes: the build's
+// simd_width for double, fsimd_width for float): no scalar tail, whose per-node cost is that of a
+// whole batch (a 62-node line: 7 batches and 6 scalar passes). The caller guarantees that every
+// array the body reads or writes holds round_up(n, W) entries from its start and that nothing
+// reads the extra lanes' results (line buffers with slack; field reads that run into the ghosts
+// and padding of the line, and with float lanes possibly into the next line's ghosts:
+// kernels/field.hpp). The scalar twin runs over n, in T.
+template <class Arch, class T = double, class F>
 inline void simd_for_padded(std::size_t n, F&& body) {
   if constexpr (std::is_same_v<Arch, scalar>) {
-    for (std::size_t i = 0; i < n; ++i) body(0.0, i);
+    for (std::size_t i = 0; i < n; ++i) body(T(0), i);
   } else {
-    using B = vec_t<Arch>;
-    for (std::size_t i = 0; i < n; i += B::size) body(B{}, i);
-  }
-}
-
-// simd_for_padded over float lanes (round_up(n, 2W) entries; the scalar twin runs floats over n).
-template <class Arch, class F>
-inline void simd_for_padded_f(std::size_t n, F&& body) {
-  if constexpr (std::is_same_v<Arch, scalar>) {
-    for (std::size_t i = 0; i < n; ++i) body(0.0f, i);
-  } else {
-    using B = fvec_t<Arch>;
+    using B = vec_t<Arch, T>;
     for (std::size_t i = 0; i < n; i += B::size) body(B{}, i);
   }
 }
