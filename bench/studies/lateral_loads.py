@@ -11,27 +11,16 @@ vertical force and the RMS of CY, Cl, Cn over steps 11-100 (past the impulsive s
 
 About 30 min on two threads (the 1e-4 run ~20 of them). Runs already in --out are reused.
 """
-import argparse, csv, json, math, os, subprocess, sys
+import argparse, csv, json, math, os
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CASE = os.path.join(ROOT, "cases/hawkmoth/hover-g1.toml")
+from hover_tolerance import OFF, ROOT, run   # the same hover-g1 runs, reused when already in --out
+
 SETTINGS = [
     ("0.01", []),   # the case as shipped
     ("0.001", ["solver.load_tolerance=0.001", "solver.max_iterations=200"]),
-    ("1e-4", ["solver.load_tolerance=0.0001", "solver.max_iterations=400", "solver.min_iterations=10",
-              "solver.tolerance=1e-12"]),
+    ("1e-4", OFF + ["solver.load_tolerance=0.0001", "solver.max_iterations=400", "solver.min_iterations=10"]),
 ]
 FIRST = 11   # steps 1-10: the impulsive start
-
-
-def run(flapsim, out, threads, sets):
-    if os.path.exists(os.path.join(out, "summary.json")):
-        return
-    cmd = [flapsim, "run", CASE, "--threads", str(threads), "--out", out, "--set", "flight.wingbeats=1"]
-    for s in sets:
-        cmd += ["--set", s]
-    print(" ".join(cmd), file=sys.stderr)
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
 
 
 def column(row, name):   # history columns carry their units: "CY [0.5 rho U^2 S]"
@@ -48,7 +37,7 @@ def main():
     print("|---|---|---|---|---|---|")
     for name, sets in SETTINGS:
         d = os.path.join(a.out, name)
-        run(a.flapsim, d, a.threads, sets)
+        run(a.flapsim, d, a.threads, sets + ["flight.wingbeats=1"])
         r = json.load(open(os.path.join(d, "summary.json")))["results"]
         rows = [x for x in csv.DictReader(open(os.path.join(d, "history.csv"))) if int(x["step"]) >= FIRST]
         rms = [math.sqrt(sum(column(x, c) ** 2 for x in rows) / len(rows)) for c in ("CY", "Cl", "Cn")]
