@@ -116,7 +116,7 @@ void BM_PseudoIterationPhases(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_PseudoIterationPhases)->ArgsProduct({{63, 64, 66}, {1, 2}, {1, 0}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_PseudoIterationPhases)->ArgsProduct({{32, 63, 64, 66, 128}, {1, 2}, {1, 0}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PseudoIteration)->ArgsProduct({{64, 128}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PseudoIterationLowDissipation)->ArgsProduct({{64, 128}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PseudoIterationFifthOrder)->ArgsProduct({{64, 128}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);

@@ -2,10 +2,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "flow/sweeps.hpp"
 #include "kernels/viscous_K.hpp"
@@ -130,157 +132,205 @@ const double* five_weights(const Block& b, int d, FaceRows& fr, int j, int k, lo
 
 }  // namespace
 
+// The i-direction faces and node residuals of line (j, k).
 template <class Arch>
-static void pass_i(Block& b, const FlowParams& prm, tbb::enumerable_thread_specific<FaceRows>& tls) {
+static void pass_i_line(Block& b, const FdsParams& fp, FaceRows& fr, int j, int k) {
   const Layout& L = b.L;
-  const FdsParams fp = fds_params(prm);
   const bool five = fp.order == 5, per = b.periodic(0);
   const int extra = five ? 1 : 0;   // faces the stencil reads beyond the κ-scheme's, each side
-  tbb::parallel_for(0, L.nj * L.nk, [&](int line) {
-    int j = line % L.nj, k = line / L.nj;
-    const int idx[3] = {0, j, k};
-    int flo, fhi;
-    face_range(b, 0, idx, flo, fhi);
-    FaceRows& fr = tls.local();
-    fr.ensure(L.ld + 8, 1);
-    const FaceDiff F = fr.slot(0).shift(3);   // face f at F.shift(f), f = −3 … ni + 1
-    long o = L.at(0, j, k);
-    Q4 q = b.qv(b.q, o);
-    Metric m = b.metric(0, o);
-    flux_fds_face(Arch{}, q.shift(flo), q.shift(flo + 1), m.shift(flo), m.shift(flo + 1),
-                  F.shift(flo), std::size_t(fhi - flo + 1), fp);
-    for (int f = -2 - extra; f <= L.ni + extra; ++f) {
-      int src = face_source(f, flo, fhi, per, L.ni);
-      if (src == f) continue;
-      for (double* const* a : {&F.plus.p, &F.plus.u, &F.plus.v, &F.plus.w, &F.minus.p, &F.minus.u, &F.minus.v, &F.minus.w})
-        (*a)[f] = (*a)[src];
+  const int idx[3] = {0, j, k};
+  int flo, fhi;
+  face_range(b, 0, idx, flo, fhi);
+  fr.ensure(L.ld + 8, 1);
+  const FaceDiff F = fr.slot(0).shift(3);   // face f at F.shift(f), f = −3 … ni + 1
+  long o = L.at(0, j, k);
+  Q4 q = b.qv(b.q, o);
+  Metric m = b.metric(0, o);
+  flux_fds_face(Arch{}, q.shift(flo), q.shift(flo + 1), m.shift(flo), m.shift(flo + 1),
+                F.shift(flo), std::size_t(fhi - flo + 1), fp);
+  for (int f = -2 - extra; f <= L.ni + extra; ++f) {
+    int src = face_source(f, flo, fhi, per, L.ni);
+    if (src == f) continue;
+    for (double* const* a : {&F.plus.p, &F.plus.u, &F.plus.v, &F.plus.w, &F.minus.p, &F.minus.u, &F.minus.v, &F.minus.w})
+      (*a)[f] = (*a)[src];
+  }
+  const Q4w res = b.qw(b.res, o);
+  flux_fds_node(Arch{}, q, m, 1, F.shift(-2), F.shift(-1), F, F.shift(1), res, std::size_t(L.ni), fp);
+  if (five) {   // the nodes whose six faces are real
+    int m0 = 0, m1 = L.ni;
+    while (m0 < m1 && !five_ok(m0, flo, fhi, per)) ++m0;
+    while (m1 > m0 && !five_ok(m1 - 1, flo, fhi, per)) --m1;
+    if (m1 > m0) {
+      const FaceDiff f6[6] = {F.shift(m0 - 3), F.shift(m0 - 2), F.shift(m0 - 1), F.shift(m0), F.shift(m0 + 1), F.shift(m0 + 2)};
+      const double* keep = five_weights(b, 0, fr, j, k, o + m0, std::size_t(m1 - m0), [&](std::size_t i, int t) {
+        const int ii = m0 + int(i) + t;   // inside the ghost layers, or a periodic image
+        return o + (per ? periodic_image(ii, L.ni) : ii);
+      });
+      flux_fds_node5(Arch{}, f6, res.shift(m0), std::size_t(m1 - m0), fp, keep);
     }
-    const Q4w res = b.qw(b.res, o);
-    flux_fds_node(Arch{}, q, m, 1, F.shift(-2), F.shift(-1), F, F.shift(1), res, std::size_t(L.ni), fp);
-    if (five) {   // the nodes whose six faces are real
-      int m0 = 0, m1 = L.ni;
-      while (m0 < m1 && !five_ok(m0, flo, fhi, per)) ++m0;
-      while (m1 > m0 && !five_ok(m1 - 1, flo, fhi, per)) --m1;
-      if (m1 > m0) {
-        const FaceDiff f6[6] = {F.shift(m0 - 3), F.shift(m0 - 2), F.shift(m0 - 1), F.shift(m0), F.shift(m0 + 1), F.shift(m0 + 2)};
-        const double* keep = five_weights(b, 0, fr, j, k, o + m0, std::size_t(m1 - m0), [&](std::size_t i, int t) {
-          const int ii = m0 + int(i) + t;   // inside the ghost layers, or a periodic image
-          return o + (per ? periodic_image(ii, L.ni) : ii);
-        });
-        flux_fds_node5(Arch{}, f6, res.shift(m0), std::size_t(m1 - m0), fp, keep);
-      }
-    }
-  });
+  }
 }
 
-// Direction d = 1 or 2: rows along i, a ring of face rows along d (four for the κ-scheme, eight
-// for the fifth-order stencil's six).
+// The faces and node residuals along d = 1 or 2, marched along d with a ring of face rows (four
+// for the κ-scheme, eight for the fifth-order stencil's six). A march covers the rows `lines`
+// (i-rows at tangential index t = 0 … lines − 1: k for d = 1, j for d = 2) of every node m it is
+// stepped to; d = 2 marches whole planes (a ring of face planes), so that the residual of a plane is
+// finished while its fields are in cache.
 template <class Arch>
-static void pass_jk(Block& b, int d, const FlowParams& prm, tbb::enumerable_thread_specific<FaceRows>& tls) {
-  const Layout& L = b.L;
-  const int n = L.n(d), other = d == 1 ? L.nk : L.nj;
-  const long s = L.stride(d);
-  const FdsParams fp = fds_params(prm);
-  const bool five = fp.order == 5, per = b.periodic(d);
-  tbb::parallel_for(0, other, [&](int t) {
-    const int idx[3] = {0, d == 1 ? 0 : t, d == 1 ? t : 0};
-    int flo, fhi;
-    face_range(b, d, idx, flo, fhi);
-    FaceRows& fr = tls.local();
-    fr.ensure(L.ld, five ? 8 : 4);
-    auto row = [&](int m) { return d == 1 ? L.at(0, m, t) : L.at(0, t, m); };
-    auto slot = [&](int f) { return five ? fr.slot((f + 16) & 7) : fr.slot((f + 8) & 3); };
-    auto face = [&](int f) {
-      long o = row(face_source(f, flo, fhi, per, n));
-      Q4 q = b.qv(b.q, o);
-      Metric m = b.metric(d, o);
-      flux_fds_face(Arch{}, q, q.shift(s), m, m.shift(s), slot(f), std::size_t(L.ni), fp);
-    };
-    if (five) face(-3);
-    face(-2); face(-1); face(0);
-    if (five) face(1);
-    for (int m = 0; m < n; ++m) {
-      face(m + (five ? 2 : 1));
-      long o = row(m);
-      const Q4w res = b.qw(b.res, o);
-      flux_fds_node(Arch{}, b.qv(b.q, o), b.metric(d, o), s, slot(m - 2), slot(m - 1), slot(m), slot(m + 1), res, std::size_t(L.ni), fp);
-      if (five && five_ok(m, flo, fhi, per)) {
-        const FaceDiff f6[6] = {slot(m - 3), slot(m - 2), slot(m - 1), slot(m), slot(m + 1), slot(m + 2)};
-        const double* keep = five_weights(b, d, fr, d == 1 ? m : t, d == 1 ? t : m, o, std::size_t(L.ni), [&](std::size_t i, int tt) {
+class March {
+ public:
+  March(Block& b, int d, const FdsParams& fp, FaceRows& ring, FaceRows& scratch, int t0, int lines)
+      : b_(b), d_(d), fp_(fp), ring_(ring), scratch_(scratch), t0_(t0), lines_(lines), n_(b.L.n(d)), s_(b.L.stride(d)),
+        five_(fp.order == 5), per_(b.periodic(d)), lo_(std::size_t(lines)), hi_(std::size_t(lines)) {
+    for (int l = 0; l < lines; ++l) {
+      const int idx[3] = {0, d == 1 ? 0 : t0 + l, d == 1 ? t0 + l : 0};
+      face_range(b, d, idx, lo_[std::size_t(l)], hi_[std::size_t(l)]);
+    }
+    ring_.ensure(b.L.ld, (five_ ? 8 : 4) * lines);
+  }
+  // The faces a march from node m0 reads before its first step.
+  void start(int m0) {
+    if (five_) face(m0 - 3);
+    face(m0 - 2); face(m0 - 1); face(m0);
+    if (five_) face(m0 + 1);
+  }
+  // Node m's residual along d (the faces up to m + 3/2, or m + 5/2, computed here).
+  void step(int m) {
+    face(m + (five_ ? 2 : 1));
+    for (int l = 0; l < lines_; ++l) {
+      const int t = t0_ + l;
+      const long o = row(m, t);
+      const Q4w res = b_.qw(b_.res, o);
+      const std::size_t ni = std::size_t(b_.L.ni);
+      flux_fds_node(Arch{}, b_.qv(b_.q, o), b_.metric(d_, o), s_, slot(m - 2, l), slot(m - 1, l), slot(m, l), slot(m + 1, l), res, ni, fp_);
+      if (five_ && five_ok(m, lo_[std::size_t(l)], hi_[std::size_t(l)], per_)) {
+        const FaceDiff f6[6] = {slot(m - 3, l), slot(m - 2, l), slot(m - 1, l), slot(m, l), slot(m + 1, l), slot(m + 2, l)};
+        const double* keep = five_weights(b_, d_, scratch_, d_ == 1 ? m : t, d_ == 1 ? t : m, o, ni, [&](std::size_t i, int tt) {
           const int mm = m + tt;   // inside the ghost layers, or a periodic image
-          return row(per ? periodic_image(mm, n) : mm) + long(i);
+          return row(per_ ? periodic_image(mm, n_) : mm, t) + long(i);
         });
-        flux_fds_node5(Arch{}, f6, res, std::size_t(L.ni), fp, keep);
+        flux_fds_node5(Arch{}, f6, res, ni, fp_, keep);
       }
     }
-  });
-}
+  }
 
+ private:
+  long row(int m, int t) const { return d_ == 1 ? b_.L.at(0, m, t) : b_.L.at(0, t, m); }
+  FaceDiff slot(int f, int l) { return ring_.slot((five_ ? (f + 16) & 7 : (f + 8) & 3) * lines_ + l); }
+  void face(int f) {
+    for (int l = 0; l < lines_; ++l) {
+      const long o = row(face_source(f, lo_[std::size_t(l)], hi_[std::size_t(l)], per_, n_), t0_ + l);
+      Q4 q = b_.qv(b_.q, o);
+      Metric m = b_.metric(d_, o);
+      flux_fds_face(Arch{}, q, q.shift(s_), m, m.shift(s_), slot(f, l), std::size_t(b_.L.ni), fp_);
+    }
+  }
+  Block& b_;
+  const int d_;
+  const FdsParams& fp_;
+  FaceRows& ring_;
+  FaceRows& scratch_;   // the fifth-order weights' row
+  const int t0_, lines_, n_;
+  const long s_;
+  const bool five_, per_;
+  std::vector<int> lo_, hi_;   // face_range of each row
+};
+
+// Viscous, physical-time and source terms, spectral radii and the norms of plane k (each after
+// the plane's convection is complete). acc: the plane's norms, in j order; defect: Σ R_p, Σ 1/J.
 template <class Arch>
-ResNorms residual(Block& b, const FlowParams& prm, const TimeTerm& tt) {
-  static tbb::enumerable_thread_specific<FaceRows> tls;   // scratch, allocated once per thread
+static void finish_plane(Block& b, const FlowParams& prm, const TimeTerm& tt, int k, ResNorms& acc, std::array<double, 2>& defect) {
   const Layout& L = b.L;
-  tbb::parallel_for(0, L.nk, [&](int k) {   // only node rows are ever read
-    for (int j = 0; j < L.nj; ++j)
-      for (int c = 0; c < 4; ++c)   // the padded SIMD lanes too (kernels/simd.hpp), so they never accumulate
-        std::fill(b.res[c] + L.at(0, j, k), b.res[c] + L.at(0, j, k) + long(padded_count(std::size_t(L.ni))), 0.0);
-  });
-  if (prm.upwind_order == 5)
-    for (int d = 0; d < 3; ++d) five_smooth(b, d);
-  if (direction_active(b, 0)) pass_i<Arch>(b, prm, tls);
-  if (direction_active(b, 1)) pass_jk<Arch>(b, 1, prm, tls);
-  if (direction_active(b, 2)) pass_jk<Arch>(b, 2, prm, tls);
-  // Viscous, physical-time and source terms, spectral radii, norms: one pass over planes.
-  std::vector<ResNorms> slots(std::size_t(L.nk));
-  std::vector<std::array<double, 2>> defect(std::size_t(L.nk), {0.0, 0.0});   // Σ R_p, Σ 1/J
   const long strides[3] = {1, L.ld, L.sk};
   const double inv_re = 1.0 / prm.re;
   const bool unsteady = tt.b0 != 0.0;
   const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
-  tbb::parallel_for(0, L.nk, [&](int k) {
-    ResNorms acc;
-    for (int j = 0; j < L.nj; ++j) {
-      long o = L.at(0, j, k);
-      const std::size_t n = std::size_t(L.ni);
-      Q4w res = b.qw(b.res, o);
-      viscous_node(Arch{}, b.qv(b.q, o), b.visc(o), strides, act, res, n, inv_re);
-      if (unsteady) bdf_node(Arch{}, b.qv(b.q, o), b.qv(b.qn, o), b.qv(b.qnm1, o), b.geo[1] + o, tt.b0, tt.b1, tt.b2, res, n);
-      if (b.has_source)
-        for (int c = 0; c < 4; ++c) {
-          double* r = b.res[c] + o;
-          const double* sc = b.src[c] + o;
-          simd_for<Arch>(n, [&](auto tag, std::size_t i) {
-            using V = decltype(tag);
-            v::store(r + i, v::load<V>(r + i) - v::load<V>(sc + i));
-          });
-        }
-      for (int d = 0; d < 3; ++d) {
-        if (direction_active(b, d)) spectral_node(Arch{}, b.qv(b.q, o), b.metric(d, o), b.geo[0] + o, prm.beta, inv_re, b.r[d] + o, n);
-        else std::fill(b.r[d] + o, b.r[d] + o + L.ni, 0.0);
+  for (int j = 0; j < L.nj; ++j) {
+    long o = L.at(0, j, k);
+    const std::size_t n = std::size_t(L.ni);
+    Q4w res = b.qw(b.res, o);
+    viscous_node(Arch{}, b.qv(b.q, o), b.visc(o), strides, act, res, n, inv_re);
+    if (unsteady) bdf_node(Arch{}, b.qv(b.q, o), b.qv(b.qn, o), b.qv(b.qnm1, o), b.geo[1] + o, tt.b0, tt.b1, tt.b2, res, n);
+    if (b.has_source)
+      for (int c = 0; c < 4; ++c) {
+        double* r = b.res[c] + o;
+        const double* sc = b.src[c] + o;
+        simd_for<Arch>(n, [&](auto tag, std::size_t i) {
+          using V = decltype(tag);
+          v::store(r + i, v::load<V>(r + i) - v::load<V>(sc + i));
+        });
       }
-      // A slit's ends (1/J = 0 and S = 0: docs/numerics.md, "Slit") are set by their row, but
-      // sit in the LU-SGS lines; their neighbour's radii keep the line's diagonal regular (their
-      // Δq is zeroed after the line, so the value does not reach the solution).
-      if (!b.fixed.empty())
-        for (int i = 0; i + 1 < L.ni; ++i)
-          if (b.fixed[std::size_t(o + i)] != 0 && b.geo[1][o + i] == 0.0)
-            for (int d = 0; d < 3; ++d) b.r[d][o + i] = b.r[d][o + i + 1];
-      if (j >= b.lo[1] && j < b.hi[1] && k >= b.lo[2] && k < b.hi[2]) {
-        long os = o + b.lo[0];
-        // overset holes and receivers (graph/iblank.hpp), nodes a boundary row sets (Block::fixed)
-        if (!b.iblank.empty() || !b.fixed.empty())
-          for (int i = b.lo[0]; i < b.hi[0]; ++i)
-            if (!b.solved_node(o + i))
-              for (int c = 0; c < 4; ++c) b.res[c][o + i] = 0.0;
-        if (b.pin >= 0)
-          for (int i = b.lo[0]; i < b.hi[0]; ++i) {
-            defect[std::size_t(k)][0] += b.res[0][o + i];
-            defect[std::size_t(k)][1] += b.geo[1][o + i];
-          }
-        else acc.add(residual_norms(Arch{}, b.qv(b.res, os), b.geo[0] + os, std::size_t(b.hi[0] - b.lo[0])));
-      }
+    for (int d = 0; d < 3; ++d) {
+      if (act[d]) spectral_node(Arch{}, b.qv(b.q, o), b.metric(d, o), b.geo[0] + o, prm.beta, inv_re, b.r[d] + o, n);
+      else std::fill(b.r[d] + o, b.r[d] + o + L.ni, 0.0);
     }
-    slots[std::size_t(k)] = acc;
+    // A slit's ends (1/J = 0 and S = 0: docs/numerics.md, "Slit") are set by their row, but
+    // sit in the LU-SGS lines; their neighbour's radii keep the line's diagonal regular (their
+    // Δq is zeroed after the line, so the value does not reach the solution).
+    if (!b.fixed.empty())
+      for (int i = 0; i + 1 < L.ni; ++i)
+        if (b.fixed[std::size_t(o + i)] != 0 && b.geo[1][o + i] == 0.0)
+          for (int d = 0; d < 3; ++d) b.r[d][o + i] = b.r[d][o + i + 1];
+    if (j >= b.lo[1] && j < b.hi[1] && k >= b.lo[2] && k < b.hi[2]) {
+      long os = o + b.lo[0];
+      // overset holes and receivers (graph/iblank.hpp), nodes a boundary row sets (Block::fixed)
+      if (!b.iblank.empty() || !b.fixed.empty())
+        for (int i = b.lo[0]; i < b.hi[0]; ++i)
+          if (!b.solved_node(o + i))
+            for (int c = 0; c < 4; ++c) b.res[c][o + i] = 0.0;
+      if (b.pin >= 0)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+          defect[0] += b.res[0][o + i];
+          defect[1] += b.geo[1][o + i];
+        }
+      else acc.add(residual_norms(Arch{}, b.qv(b.res, os), b.geo[0] + os, std::size_t(b.hi[0] - b.lo[0])));
+    }
+  }
+}
+
+// Planes marched per task at least (the k march's start recomputes three face planes).
+constexpr int kSlabPlanes = 8;
+
+// One pass over memory: the block is cut into slabs of k planes, one task each, and each slab is
+// marched plane by plane: a plane's i, j and k convection, then its viscous, time and source
+// terms, radii and norms, while its fields are still in cache (each of the four used to stream
+// the whole block). Every node's sums run in the same order as term-by-term passes would, and a
+// face at a slab's edge is computed from the same data by both slabs, so the result does not
+// depend on the slab count (nor, then, on the thread count).
+template <class Arch>
+ResNorms residual(Block& b, const FlowParams& prm, const TimeTerm& tt) {
+  static tbb::enumerable_thread_specific<FaceRows> tls_rows, tls_ring;   // scratch, allocated once per thread
+  const Layout& L = b.L;
+  if (prm.upwind_order == 5)
+    for (int d = 0; d < 3; ++d) five_smooth(b, d);
+  const FdsParams fp = fds_params(prm);
+  const bool act[3] = {direction_active(b, 0), direction_active(b, 1), direction_active(b, 2)};
+  std::vector<ResNorms> slots(std::size_t(L.nk));
+  std::vector<std::array<double, 2>> defect(std::size_t(L.nk), {0.0, 0.0});   // Σ R_p, Σ 1/J
+  const int slabs = std::clamp(L.nk / kSlabPlanes, 1, 2 * tbb::this_task_arena::max_concurrency());
+  tbb::parallel_for(0, slabs, [&](int s) {
+    const int k0 = int(long(L.nk) * s / slabs), k1 = int(long(L.nk) * (s + 1) / slabs);
+    FaceRows& rows = tls_rows.local();
+    FaceRows& ring = tls_ring.local();
+    std::optional<March<Arch>> mk;
+    if (act[2]) {
+      mk.emplace(b, 2, fp, ring, rows, 0, L.nj);
+      mk->start(k0);
+    }
+    for (int k = k0; k < k1; ++k) {
+      for (int j = 0; j < L.nj; ++j)   // only node rows are ever read
+        for (int c = 0; c < 4; ++c)    // the padded SIMD lanes too (kernels/simd.hpp), so they never accumulate
+          std::fill(b.res[c] + L.at(0, j, k), b.res[c] + L.at(0, j, k) + long(padded_count(std::size_t(L.ni))), 0.0);
+      if (act[0])
+        for (int j = 0; j < L.nj; ++j) pass_i_line<Arch>(b, fp, rows, j, k);
+      if (act[1]) {
+        March<Arch> mj(b, 1, fp, rows, rows, k, 1);   // its ring in the i rows' buffer (done with)
+        mj.start(0);
+        for (int j = 0; j < L.nj; ++j) mj.step(j);
+      }
+      if (act[2]) mk->step(k);
+      finish_plane<Arch>(b, prm, tt, k, slots[std::size_t(k)], defect[std::size_t(k)]);
+    }
   });
   if (b.pin >= 0) {   // closed domain: project R_p, then the norms (fixed-order sums)
     double sr = 0, sv = 0;

@@ -2,7 +2,8 @@
 // 14): a smooth one-dimensional field q(x) on a periodic box, R of the exact nodal values against
 // the exact flux derivative. The κ = 1/3 scheme's truncation error falls as h³, the fifth-order
 // correction's as h⁵ (kernels/flux_fds_K.hpp, docs/numerics.md "Fifth-order upwinding"), along i
-// (the line pass) and along j (the ring of face rows). Bounds: 0.2 below the design order, the
+// (the line pass), along j (the ring of face rows) and along k (the plane march's ring of face
+// planes, flow/residual.cpp `March`, its slabs' first planes included). Bounds: 0.2 below the design order, the
 // observed order on 16 → 32 → 64 nodes per period being within 0.1 of it once h is small.
 #include <cmath>
 #include <cstdio>
@@ -30,20 +31,26 @@ std::array<double, 4> flux_derivative(double s, double beta) {
   return {beta * u1, 2 * u * u1 + p1, u1 * v + u * v1, u1 * w};
 }
 
-// Largest |J R − dE/ds| over the nodes, n nodes per period along direction d (0: x, 1: y).
+// The state slots of the field's (p, u along s, v, w): u goes to the velocity along direction d.
+std::array<int, 4> slots(int d) { return d == 0 ? std::array<int, 4>{0, 1, 2, 3} : d == 1 ? std::array<int, 4>{0, 2, 1, 3} : std::array<int, 4>{0, 3, 1, 2}; }
+
+// Largest |J R − dE/ds| over the nodes, n nodes per period along direction d (0: x, 1: y, 2: z).
 double truncation(int n, int d, int order) {
-  const int ni = d == 0 ? n + 1 : 2, nj = d == 1 ? n + 1 : 2;
+  const int ni = d == 0 ? n + 1 : 2, nj = d == 1 ? n + 1 : 2, nk = d == 2 ? n + 1 : 2;
   const double h = 2 * PI / n;
-  Case c = Case::from_string(tests::periodic_box("order", ni, nj, 2, d == 0 ? 2 * PI : h, d == 1 ? 2 * PI : h, h), "order.toml");
+  Case c = Case::from_string(tests::periodic_box("order", ni, nj, nk, d == 0 ? 2 * PI : h, d == 1 ? 2 * PI : h, d == 2 ? 2 * PI : h), "order.toml");
   const run::FlowCase fc = run::read_flow_case(c);
   FlowParams prm;
   prm.re = 1e300;   // inviscid: only the convective residual
   prm.beta = 10;
   prm.upwind_order = order;
   FlowSolver s(make_block(fc.grid, fc.bc, "order"), prm, FarState{}, PrescribedMotion{}, 1);
-  s.set_field([&](double x, double y, double) {
-    auto q = field(d == 0 ? x : y);
-    return d == 0 ? q : std::array<double, 4>{q[0], q[2], q[1], q[3]};   // u along the varying direction
+  const std::array<int, 4> sl = slots(d);
+  s.set_field([&](double x, double y, double z) {
+    const auto q = field(d == 0 ? x : d == 1 ? y : z);
+    std::array<double, 4> out{};
+    for (int v = 0; v < 4; ++v) out[std::size_t(sl[std::size_t(v)])] = q[std::size_t(v)];   // u along the varying direction
+    return out;
   });
   Block& B = s.block();
   apply_bcs(B, prm, FarState{});
@@ -53,9 +60,8 @@ double truncation(int n, int d, int order) {
     for (int j = 0; j < B.L.nj; ++j)
       for (int i = 0; i < B.L.ni; ++i) {
         const long o = B.L.at(i, j, k);
-        auto ex = flux_derivative(d == 0 ? B.x[0][o] : B.x[1][o], prm.beta);
-        if (d == 1) std::swap(ex[1], ex[2]);
-        for (int v = 0; v < 4; ++v) e = std::max(e, std::fabs(B.res[v][o] * B.geo[0][o] - ex[std::size_t(v)]));
+        const auto ex = flux_derivative(B.x[std::size_t(d)][o], prm.beta);
+        for (int v = 0; v < 4; ++v) e = std::max(e, std::fabs(B.res[sl[std::size_t(v)]][o] * B.geo[0][o] - ex[std::size_t(v)]));
       }
   return e;
 }
@@ -70,14 +76,16 @@ void expect_order(int d, int order) {
 }
 }  // namespace
 
-TEST(UpwindOrder, KappaSchemeIsThirdOrderAlongIAndJ) {
+TEST(UpwindOrder, KappaSchemeIsThirdOrderAlongIJAndK) {
   expect_order(0, 3);
   expect_order(1, 3);
+  expect_order(2, 3);
 }
 
-TEST(UpwindOrder, FifthOrderCorrectionIsFifthOrderAlongIAndJ) {
+TEST(UpwindOrder, FifthOrderCorrectionIsFifthOrderAlongIJAndK) {
   expect_order(0, 5);
   expect_order(1, 5);
+  expect_order(2, 5);
 }
 
 // Beside an overset hole the fifth-order stencil would read the hole's stale values: there the
