@@ -13,7 +13,7 @@
 #include "common/case.hpp"
 #include "common/files.hpp"
 #include "run/flow_case.hpp"
-#include "meshgen/boxes.hpp"
+#include "tests/flow/benchmark_box.hpp"
 
 using namespace flapsim;
 using namespace flapsim::graph;
@@ -103,21 +103,11 @@ TEST(LusgsConvergence, SweepsResultIndependentOfThreadCount) {
 // per step over 4 steps; the scalar split does not converge within 50 (its momentum diagonal
 // carries the pseudo-sound speed sqrt(β)|S|, which slows the vortical fields).
 TEST(LusgsConvergence, PhysicalStepBeta100Within24PseudoIterations) {
-  meshgen::BoxSpec bs;
-  bs.n = {32, 32, 32};
-  bs.cluster = {0.5, 0.5, 0.5};
-  bs.wave = 0.04;
-  std::array<FaceBc, 6> bc;
-  for (auto& f : bc) f.type = bc_kind("farfield");
-  bc[2].type = bc_kind("wall");
-  bc[3].type = bc_kind("wall");
-  bc[3].slip = {1, 0, 0};
   FlowParams prm;
   prm.re = 1000;
   prm.beta = 100;
-  FarState far;
-  far.u = {0.2, 0.0, 0.1};
-  FlowSolver s(make_block(meshgen::box(bs, "step"), bc, "step"), prm, far, PrescribedMotion{}, 2);
+  const FarState far = tests::benchmark_far();
+  FlowSolver s(tests::benchmark_box({32, 32, 32}, "step"), prm, far, PrescribedMotion{}, 2);
   s.set_uniform(0.0, far.u);
   PseudoControl pc;
   pc.max_iterations = 50;

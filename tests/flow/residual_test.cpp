@@ -12,28 +12,18 @@
 
 #include "flow/flow_solver.hpp"
 #include "flow/sweeps.hpp"
-#include "meshgen/boxes.hpp"
+#include "tests/flow/benchmark_box.hpp"
 
 using namespace flapsim;
 using namespace flapsim::flow;
 
 TEST(ResidualMarch, SlabCountChangesNoBit) {
-  meshgen::BoxSpec bs;
-  bs.n = {8, 8, 41};
-  bs.cluster = {0.5, 0.5, 0.5};
-  bs.wave = 0.04;
-  std::array<FaceBc, 6> bc;
-  for (auto& f : bc) f.type = bc_kind("farfield");
-  bc[2].type = bc_kind("wall");
-  bc[3].type = bc_kind("wall");
-  bc[3].slip = {1, 0, 0};
   FlowParams prm;
   prm.re = 1000;
   prm.beta = 10;
   prm.upwind_order = 5;
-  FarState far;
-  far.u = {0.2, 0.0, 0.1};
-  FlowSolver s(make_block(meshgen::box(bs, "march"), bc, "march"), prm, far, PrescribedMotion{}, 1);
+  const FarState far = tests::benchmark_far();
+  FlowSolver s(tests::benchmark_box({8, 8, 41}, "march"), prm, far, PrescribedMotion{}, 1);
   s.set_field([](double x, double y, double z) {
     return std::array<double, 4>{0.1 * std::sin(3 * x + z), 0.2 + 0.1 * std::cos(2 * y), 0.05 * std::sin(4 * z), 0.1 * x * y};
   });
