@@ -133,9 +133,17 @@ class BlockSplit {
     Block& b = c.b;
     const auto& acc = c.line.acc;
     const long line = c.line_index(j, k);
-    const BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
+    BlockDiag bd{{b.metric(0, o), b.metric(1, o), b.metric(2, o)}, {b.r[0] + o, b.r[1] + o, b.r[2] + o},
                        {c.line.jac_line(line, 0), c.line.jac_line(line, 1), c.line.jac_line(line, 2)},
                        {act_[0], act_[1], act_[2]}, b.geo[1] + o, inv_cfl_, b0_};
+    if (c.prm.viscous_face_diagonal) {
+      const ViscCoef vc = b.visc(o);
+      for (int d = 0; d < 3; ++d) {
+        bd.avisc[d] = vc.a[d];
+        bd.stride[d] = b.L.stride(d);
+      }
+      bd.face_inv_re = 1.0 / c.prm.re;
+    }
     float* dinv[16];
     c.line.dinv_line(line, dinv);
     if (first) {

@@ -27,6 +27,9 @@ struct FlowParams {
   int chunks = 2;            // LU-SGS sub-domains per block (lagged coupling between them)
   Implicit implicit = Implicit::block_lusgs;
   int sweeps = 1;            // symmetric sweeps per pseudo-iteration (block split; 1: LU-SGS)
+  // Block split: the viscous diagonal of D from the residual's face coefficients,
+  // ½(a_{m−1} + 2a_m + a_{m+1})/Re per direction, instead of the node's 2a_m/Re (solver.viscous_diagonal = "face")
+  bool viscous_face_diagonal = false;
 };
 
 // BDF coefficients already divided by Δt; all zero for a steady case.

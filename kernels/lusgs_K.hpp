@@ -191,7 +191,22 @@ struct BlockDiag {
   const double* vol;    // 1/J
   double inv_cfl;       // 1/CFL
   double tfac;          // b0/Δt of the momentum rows (0 for steady)
+  // solver.viscous_diagonal = "face": a^dd = J|S^d|² at the nodes (kernels/viscous_K.hpp ViscCoef)
+  // and the strides along the three directions; face_inv_re = 1/Re, 0 for the node form
+  const double* avisc[3] = {nullptr, nullptr, nullptr};
+  long stride[3] = {1, 0, 0};
+  double face_inv_re = 0;
 };
+
+// The residual's viscous diagonal along one direction, −∂V/∂φ_m of kernels/viscous_K.hpp:
+// (a_{m−1/2} + a_{m+1/2})/Re with face coefficients a_{m±1/2} = ½(a_m + a_{m±1}). The node form
+// of the LHS, 2ν = 2a_m/Re, is smaller where a changes quickly along the direction (stretched
+// cells, the rounded trailing edge of a wing grid); the difference is what "face" adds.
+template <class V>
+inline V viscous_face_excess(const double* a, long s, double inv_re) {
+  const V face = V(0.5 * inv_re) * (v::load<V>(a - s) + V(2.0) * v::load<V>(a) + v::load<V>(a + s));
+  return v::max(V(0.0), face - V(2.0 * inv_re) * v::load<V>(a));
+}
 
 // D⁻¹ of n consecutive nodes into 16 line arrays (row-major): computed once per pseudo-iteration
 // and reused by every sweep (D depends on q^m only). D = Σ_d (2·½|A_d| + 2ν_d) + (1/CFL) Σ r_d
@@ -213,6 +228,9 @@ void lusgs_block_diag_inverse(Arch, Q4 q, const BlockDiag& d, double beta, float
       diag = diag + V(2.0) * viscous_part(v::load<V>(d.r[dir] + i), a.rho);
     }
     V tm = V(d.tfac) * v::load<V>(d.vol + i);
+    if (d.face_inv_re != 0.0)   // the momentum rows only: the viscous terms act on u, v, w
+      for (int dir = 0; dir < 3; ++dir)
+        if (d.active[dir] != 0.0) tm = tm + viscous_face_excess<V>(d.avisc[dir] + i, d.stride[dir], d.face_inv_re);
     D[0] = D[0] + diag; D[5] = D[5] + diag + tm; D[10] = D[10] + diag + tm; D[15] = D[15] + diag + tm;
     inverse4(D, Di);
     for (int e = 0; e < 16; ++e) v::store(dinv[e] + i, Di[e]);

@@ -186,6 +186,9 @@ FlowControls read_flow_controls(const Section& root, bool time_table) {
   c.prm.chunks = so.positive("chunks", 2);
   c.prm.implicit = so.choice("implicit", "block-lu-sgs", {"block-lu-sgs", "lu-sgs"}) == "lu-sgs" ? flow::Implicit::lusgs : flow::Implicit::block_lusgs;
   c.prm.sweeps = so.positive("sweeps", 1);
+  c.prm.viscous_face_diagonal = so.choice("viscous_diagonal", "node", {"node", "face"}) == "face";
+  if (c.prm.viscous_face_diagonal && c.prm.implicit == flow::Implicit::lusgs)
+    so.fail("viscous_diagonal", "\"node\" with implicit = \"lu-sgs\" (the face form is the block split's)", "\"face\"");
   if (c.prm.sweeps > 1 && c.prm.implicit == flow::Implicit::lusgs)
     so.fail("sweeps", "1 with implicit = \"lu-sgs\" (more sweeps need the block split)", std::to_string(c.prm.sweeps));
   c.pc.max_iterations = so.positive("max_iterations", c.steady ? 20000 : 50);

@@ -169,6 +169,7 @@ class Driver {
     in["solver"]["cfl"] = prm.cfl;
     in["solver"]["chunks"] = prm.chunks;
     in["solver"]["sweeps"] = prm.sweeps;
+    in["solver"]["viscous_diagonal"] = prm.viscous_face_diagonal ? "face" : "node";
     in["solver"]["max_iterations"] = spec_.pc.max_iterations;
     in["solver"]["tolerance"] = spec_.pc.tolerance;
     in["solver"]["divergence"] = spec_.pc.tol_div;

@@ -10,6 +10,7 @@
 
 #include "kernels/dualtime_K.hpp"
 #include "kernels/lusgs_K.hpp"
+#include "kernels/viscous_K.hpp"
 
 using namespace flapsim::kernels;
 
@@ -193,4 +194,41 @@ TEST(LusgsBlock, Inverse4TimesMatrixIsIdentity) {
       for (int k = 0; k < 4; ++k) s += D[4 * r + k] * Di[4 * k + c];
       EXPECT_NEAR(s, r == c ? 1.0 : 0.0, 1e-13) << r << "," << c;
     }
+}
+
+// solver.viscous_diagonal = "face": the left-hand side's viscous diagonal along a direction is the
+// residual's own, −∂V/∂φ_m of viscous_node = (a_{m−1/2} + a_{m+1/2})/Re, i.e. the node form 2a_m/Re
+// plus viscous_face_excess. V is linear in φ, so a unit change of u at node m gives the entry
+// exactly (to rounding). Along a geometric a (stretched cells: the face form larger) and a concave
+// one (the excess clamped to 0, the node form kept).
+TEST(LusgsBlock, FaceViscousDiagonalIsTheResidualsOwn) {
+  const int n = 24, pad = 64;
+  const double re = 250.0;
+  auto check = [&](auto a_of, bool convex) {
+    std::vector<double> a(n + pad, 0.0), zero(n + pad, 0.0), u(n + pad, 0.0), res(n + pad, 0.0);   // res: R_p, untouched
+    for (int i = 0; i < n + 2; ++i) a[std::size_t(i)] = a_of(i - 1);
+    const double* A = a.data() + 1;   // node 0 at index 1: node −1 readable
+    const ViscCoef c{{A, zero.data() + 1, zero.data() + 1, zero.data() + 1, zero.data() + 1, zero.data() + 1}};
+    const long s[3] = {1, 0, 0};
+    const bool act[3] = {true, false, false};
+    for (int m = 2; m < n - 2; ++m) {
+      std::fill(u.begin(), u.end(), 0.0);
+      u[std::size_t(m + 1)] = 1.0;
+      const Q4 q{zero.data() + 1, u.data() + 1, zero.data() + 1, zero.data() + 1};
+      std::vector<double> ru(n + pad, 0.0), rv(n + pad, 0.0), rw(n + pad, 0.0);
+      const Q4w rr{res.data() + 1, ru.data() + 1, rv.data() + 1, rw.data() + 1};
+      viscous_node(scalar{}, q, c, s, act, rr, std::size_t(n), 1.0 / re);
+      const double entry = ru[std::size_t(m + 1)];   // ∂R_u/∂u_m (R = −V/Re, so positive)
+      const double excess = viscous_face_excess<double>(A + m, 1, 1.0 / re);
+      if (convex) {
+        EXPECT_NEAR(2.0 * A[m] / re + excess, entry, 1e-12 * entry) << "node " << m;
+        EXPECT_GT(excess, 0.0) << "node " << m;
+      } else {   // the residual's entry below the node form's: that is kept
+        EXPECT_LT(entry, 2.0 * A[m] / re) << "node " << m;
+        EXPECT_EQ(excess, 0.0) << "node " << m;
+      }
+    }
+  };
+  check([](int i) { return 1e-3 * std::pow(1.3, i); }, true);
+  check([](int i) { return 1.0 + 0.05 * i - 0.001 * i * i; }, false);
 }
