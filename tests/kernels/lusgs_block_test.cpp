@@ -102,6 +102,7 @@ void check_twins() {
     }
     EXPECT_LE(worst_rel(out[0], out[1]), float_twin_tol) << "lusgs_block_neighbour, sign " << sign;
   }
+  for (int face = 0; face < 2; ++face)   // solver.viscous_diagonal "node" and "face"
   for (int s : {+1, -1})
     for (double act0 : {1.0, 0.0}) {
       const bool from_dq = s < 0 && act0 > 0;   // both forms of b
@@ -113,8 +114,15 @@ void check_twins() {
         for (int e = 0; e < 4; ++e) c.b[e] = out[t][std::size_t(16 + e)].data();
         float* dinv[16];
         for (int e = 0; e < 16; ++e) dinv[e] = out[t][std::size_t(20 + e)].data();
-        const BlockDiag bd{{st.m[0], st.m[1], st.m[2]}, {st.d.p(25), st.d.p(26), st.d.p(27)}, {st.jc[0], st.jc[1], st.jc[2]},
-                           {act0, 1.0, 1.0}, st.d.p(12), 0.01, 1.5};
+        BlockDiag bd{{st.m[0], st.m[1], st.m[2]}, {st.d.p(25), st.d.p(26), st.d.p(27)}, {st.jc[0], st.jc[1], st.jc[2]},
+                     {act0, 1.0, 1.0}, st.d.p(12), 0.01, 1.5};
+        if (face == 1) {   // a^dd: a positive field varying along the line (one line: all strides 1)
+          for (int dir = 0; dir < 3; ++dir) {
+            bd.avisc[dir] = st.d.p(12);
+            bd.stride[dir] = 1;
+          }
+          bd.face_inv_re = 0.01;
+        }
         auto run = [&](auto tag) {
           st.jacobians(tag);
           lusgs_block_diag_inverse(tag, st.q, bd, 10.0, dinv, n);
@@ -122,7 +130,7 @@ void check_twins() {
         };
         if (t == 0) run(scalar{}); else run(Arch{});
       }
-      EXPECT_LE(worst_rel(out[0], out[1]), float_twin_tol) << "lusgs_block_diag_inverse + line_coeffs, s " << s << ", i active " << act0;
+      EXPECT_LE(worst_rel(out[0], out[1]), float_twin_tol) << "lusgs_block_diag_inverse + line_coeffs, s " << s << ", i active " << act0 << ", face " << face;
     }
 }
 
