@@ -23,6 +23,7 @@ namespace {
 // Face rows: 8 arrays (ΔE⁺ p u v w, ΔE⁻ p u v w) of `len` doubles per slot.
 struct FaceRows {
   aligned_vector buf, keep;   // keep: the fifth-order correction's per-node weight (five_weights)
+  std::vector<int> lo, hi;    // a march's face_range per row (March), kept so a step allocates nothing
   long len = 0;
   int slots = 0;
   void ensure(long len_, int slots_) {
@@ -181,7 +182,9 @@ class March {
  public:
   March(Block& b, int d, const FdsParams& fp, FaceRows& ring, FaceRows& scratch, int t0, int lines)
       : b_(b), d_(d), fp_(fp), ring_(ring), scratch_(scratch), t0_(t0), lines_(lines), n_(b.L.n(d)), s_(b.L.stride(d)),
-        five_(fp.order == 5), per_(b.periodic(d)), lo_(std::size_t(lines)), hi_(std::size_t(lines)) {
+        five_(fp.order == 5), per_(b.periodic(d)), lo_(ring.lo), hi_(ring.hi) {
+    lo_.resize(std::size_t(lines));
+    hi_.resize(std::size_t(lines));
     for (int l = 0; l < lines; ++l) {
       const int idx[3] = {0, d == 1 ? 0 : t0 + l, d == 1 ? t0 + l : 0};
       face_range(b, d, idx, lo_[std::size_t(l)], hi_[std::size_t(l)]);
@@ -233,7 +236,8 @@ class March {
   const int t0_, lines_, n_;
   const long s_;
   const bool five_, per_;
-  std::vector<int> lo_, hi_;   // face_range of each row
+  std::vector<int>& lo_;
+  std::vector<int>& hi_;   // face_range of each row (in the ring's buffer)
 };
 
 // Viscous, physical-time and source terms, spectral radii and the norms of plane k (each after
