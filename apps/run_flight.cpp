@@ -189,6 +189,7 @@ int run_flight(Case& c, const RunOptions& opt) {
           if (!std::isfinite(ys(k))) damaged("a state that is not finite");
       }
       Progress prog(fc.tethered ? "tethered" : "free flight");
+      prog.count_from(double(sim.steps()));
       Load mean;   // over the last wingbeat
       bool tumbled = false;
       for (long n = sim.steps() + 1; n <= total; ++n) {

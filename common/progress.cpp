@@ -45,11 +45,16 @@ void Progress::update(double done, double total, const std::string& extra, bool 
   if (!force && std::chrono::duration<double>(now - last_).count() < min_interval_) return;
   last_ = now;
   double el = elapsed();
-  double rate = el > 0 ? done / el : 0;
+  double rate = el > 0 ? (done - done0_) / el : 0;
   double eta = (rate > 0 && total > done) ? (total - done) / rate : 0;
   std::fprintf(stderr, "[%s] %.0f/%.0f  %s  %.2f/s  elapsed %.1fs  ETA %.0fs\n", label_.c_str(), done,
                total, extra.c_str(), rate, el, eta);
   printed_ = true;
+}
+
+void Progress::count_from(double done) {
+  done0_ = done;
+  start_ = last_ = std::chrono::steady_clock::now();
 }
 
 void Progress::finish(const std::string& extra) {

@@ -21,10 +21,14 @@ class Progress {
   void update(double done, double total, const std::string& extra, bool force = false);
   void finish(const std::string& extra);
   double elapsed() const;
+  // A resumed run: `done` units are already behind it, so the rate and ETA count from there
+  // (and from now), not from zero.
+  void count_from(double done);
  private:
   std::string label_;
   double min_interval_;
   std::chrono::steady_clock::time_point start_, last_;
+  double done0_ = 0;
   bool printed_ = false;
 };
 

@@ -113,6 +113,7 @@ DisturbanceResult fly_disturbance(const Insect& ins, AeroModel& aero, const SimO
   DisturbanceResult r;
   const long total = std::lround(d.wingbeats * steps);
   Progress prog("disturbance");
+  prog.count_from(double(n));
   r.tumbled = sim.state().tilt() > d.tumble;   // a resumed run that had tumbled flies no further
   while (!r.tumbled && n < total) {
     sim.step();

@@ -258,6 +258,7 @@ class Driver {
   void iterate() {
     const long it0 = start_.iterations;
     index_ = it0;
+    prog_.count_from(double(it0));
     flow::PseudoControl pc = spec_.pc;
     pc.max_iterations = int(std::max(0L, long(spec_.pc.max_iterations) - it0));
     pc.min_iterations = int(std::max(1L, long(spec_.pc.min_iterations) - it0));
@@ -278,6 +279,7 @@ class Driver {
   // advance (unsteady): physical steps to the case's last.
   void march() {
     index_ = s_.step_index();
+    prog_.count_from(double(index_));
     while (index_ < spec_.steps) {
       last_ = s_.step(spec_.dt, spec_.pc);
       index_ = s_.step_index();
