@@ -36,6 +36,21 @@ run::ProblemParams flight_problem(const FlightCase& fc, const char* magic) {
           {"aero (added_mass_model kirchhoff, added_mass_scale, induced_inflow)",
            {double(q.kirchhoff), q.added_mass_scale, double(q.induced_inflow)}}};
   if (fc.start_ramp > 0) pp.push_back({"flight.start_ramp", {fc.start_ramp}});   // absent: the checkpoints before the key
+  // The insect file's keys a case replaced (a string as the two halves of its hash)
+  for (auto&& [k, v] : fc.insect_set) {
+    std::vector<double> vals;
+    auto add = [&](const toml::node& n) {
+      if (auto d = n.value<double>()) vals.push_back(*d);
+      else if (auto b = n.value<bool>()) vals.push_back(*b ? 1.0 : 0.0);
+      else if (auto str = n.value<std::string>()) {
+        const std::uint64_t h = fnv1a64(str->data(), str->size());
+        vals.insert(vals.end(), {double(h >> 32), double(h & 0xffffffffu)});
+      }
+    };
+    if (const toml::array* a = v.as_array()) for (const auto& e : *a) add(e);
+    else add(v);
+    pp.push_back({"flight.insect_set." + std::string(k.str()), vals});
+  }
   if (std::memcmp(magic, kDisturbanceMagic, 8) == 0) {
     const auto& t = disturbance_types();
     const double type = double(std::find(t.begin(), t.end(), fc.disturbance_type) - t.begin());
@@ -419,6 +434,19 @@ TrimResult run_trim(FlightSetup& s, const std::filesystem::path& out, Json& summ
   return r;
 }
 
+// [flight.insect_set] of a written case, flat key paths ("" when the case has none).
+static std::string insect_set_table(const FlightCase& fc) {
+  if (fc.insect_set.empty()) return "";
+  std::ostringstream o;
+  o << "\n[flight.insect_set]\n";
+  for (auto&& [k, v] : fc.insect_set) {
+    o << '"' << k.str() << "\" = ";
+    v.visit([&](auto&& n) { o << n; });   // the value as TOML (toml++ formats each node type)
+    o << "\n";
+  }
+  return o.str();
+}
+
 void write_trimmed_case(const std::filesystem::path& path, const FlightCase& fc, const TrimResult& r) {
   std::ostringstream o;
   o.precision(17);
@@ -430,7 +458,8 @@ void write_trimmed_case(const std::filesystem::path& path, const FlightCase& fc,
     << "wingbeats = " << fc.wingbeats << "\nsteps_per_wingbeat = " << fc.steps << "\n"
     << "integrator = " << s(fc.sim.integrator == Integrator::RK4 ? "rk4" : "heun") << "\n"
     << "corrector_passes = " << fc.sim.corrector_passes << "\n"
-    << "tumble_deg = " << fc.dist.tumble / deg << "\noutput_every = " << fc.output_every << "\n\n"
+    << "tumble_deg = " << fc.dist.tumble / deg << "\noutput_every = " << fc.output_every << "\n"
+    << insect_set_table(fc) << "\n"
     << "[aero]\nmodel = " << s(fc.aero_model) << "\n"
     << "cl = [" << fc.qs.cl[0] << ", " << fc.qs.cl[1] << ", " << fc.qs.cl[2] << ", " << fc.qs.cl[3] << "]\n"
     << "cd = [" << fc.qs.cd[0] << ", " << fc.qs.cd[1] << ", " << fc.qs.cd[2] << ", " << fc.qs.cd[3] << "]\n"

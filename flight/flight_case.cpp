@@ -69,7 +69,8 @@ FlightCase read_flight_case(const Case& c) {
   const Section f = root.sub("flight");
   const std::filesystem::path dir = std::filesystem::path(c.file()).parent_path();
   fc.insect_file = find_insect(f, dir);
-  fc.insect = read_insect(fc.insect_file);
+  fc.insect_set = flat_key_paths(f.raw_table("insect_set"));
+  fc.insect = read_insect(fc.insect_file, fc.insect_set, c.file() + ": flight.insect_set");
   Insect& ins = fc.insect;
 
   fc.tethered = f.choice("mode", "free", {"free", "tethered"}) == "tethered";

@@ -21,6 +21,7 @@ inline constexpr long kMaxFlightSteps = 1L << 31;
 struct FlightCase {
   std::string name, file;
   std::filesystem::path insect_file;
+  toml::table insect_set;           // [flight.insect_set]: keys of the insect file replaced for this case (flat key paths)
   Insect insect;
   std::string aero_model;           // "quasi-steady" (a CFD bridge adds its own)
   QuasiSteadyParams qs;

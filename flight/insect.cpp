@@ -269,8 +269,23 @@ Insect parse_insect(const Section& root, const std::filesystem::path& dir, const
   return ins;
 }
 
-Insect read_insect(const std::filesystem::path& file) {
+static void flatten(const toml::table& t, const std::string& prefix, toml::table& out) {
+  for (auto&& [k, v] : t) {
+    const std::string key = prefix + std::string(k.str());
+    if (const toml::table* sub = v.as_table()) flatten(*sub, key + ".", out);
+    else out.insert_or_assign(key, v);
+  }
+}
+
+toml::table flat_key_paths(const toml::table& t) {
+  toml::table out;
+  flatten(t, "", out);
+  return out;
+}
+
+Insect read_insect(const std::filesystem::path& file, const toml::table& set, const std::string& where) {
   Case c = Case::load(file);
+  if (!set.empty()) c = c.with(flat_key_paths(set), where);
   Insect ins = parse_insect(c.root(), file.parent_path(), file.string());
   c.check_all_used();
   return ins;

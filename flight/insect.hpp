@@ -84,8 +84,13 @@ struct Insect {
 };
 
 // Reads an insect file; InputError names file and key (unknown keys, non-positive-definite
-// inertia, a kinematics table with gaps or not periodic).
-Insect read_insect(const std::filesystem::path& file);
+// inertia, a kinematics table with gaps or not periodic). `set` replaces keys of the file first
+// (key paths as Case::with takes them, e.g. "kinematics.frequency_hz"; a case's
+// [flight.insect_set]), `where` names their source in messages.
+Insect read_insect(const std::filesystem::path& file, const toml::table& set = {}, const std::string& where = "");
+// A nested table of settings ([flight.insect_set.kinematics] frequency_hz = …, or the flat
+// "kinematics.frequency_hz" = … written by `flapsim trim`) as flat key paths.
+toml::table flat_key_paths(const toml::table& t);
 // The insect tables inside an already-loaded case (the root section); used by read_insect and
 // by tests that write an insect inline. Does not call check_all_used().
 Insect parse_insect(const Section& root, const std::filesystem::path& dir, const std::string& file);

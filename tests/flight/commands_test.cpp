@@ -255,3 +255,48 @@ TEST(FlightCommands, DamagedOrOtherProblemCheckpointExitsTwoNamingTheFile) {
   ramped.replace(ramped.find("integrator"), 0, "start_ramp = 0.2\n");
   restart(good, write_case("damaged-ramp.toml", ramped), "flight.start_ramp");
 }
+
+// [flight.insect_set] replaces keys of the insect file for one case: a quasi-steady trim with the
+// dronefly's frequency raised 5 % through it gives the angles of a trim on an edited copy of the
+// insect file digit for digit (and smaller angles than the file as it is: less weight per ½ρU²S);
+// trimmed.toml carries the set and flies back to its start; a checkpoint of one set is refused
+// for another, and a key the insect file does not have exits 2 naming it.
+TEST(FlightCommands, InsectSetReplacesInsectFileKeysAsAnEditedCopyWould) {
+  std::string text = read_file(kInsect);
+  const std::string key = "frequency_hz = 164.0";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "frequency_hz = 172.2");
+  const std::string copy = write_case("dronefly-172.toml", text);
+  auto body = [&](const std::string& insect, const std::string& set) {
+    return "[flight]\ninsect = \"" + insect + "\"\nwingbeats = 2\n" + set + "[aero]\nmodel = \"quasi-steady\"\n";
+  };
+  auto trim = [&](const std::string& name, const std::string& c) {
+    EXPECT_EQ(flapsim_cmd("trim " + c + " --out " + (kOut / name).string()), 0) << name;
+    return *Json::parse(read_file(kOut / name / "summary.json")).find("trim");
+  };
+  const Json base = trim("set-base", write_case("set-base.toml", body(kInsect, "")));
+  const Json edited = trim("set-copy", write_case("set-copy.toml", body(copy, "")));
+  const Json set = trim("set", write_case("set.toml", body(kInsect, "[flight.insect_set.kinematics]\nfrequency_hz = 172.2\n")));
+  for (const char* k : {"alpha_d_deg", "alpha_u_deg", "phi_mean_deg"}) EXPECT_EQ(set.find(k)->number(), edited.find(k)->number()) << k;
+  for (const char* k : {"alpha_d_deg", "alpha_u_deg"})   // α falls with the weight's share of ½ρU²S
+    EXPECT_LT(set.find(k)->number() + 0.5, base.find(k)->number()) << k;
+  // trimmed.toml: the set written with it (without it the faster wings would climb away)
+  const std::string trimmed = read_file(kOut / "set" / "trimmed.toml");
+  const std::string line = "\"kinematics.frequency_hz\" = ";
+  const auto at = trimmed.find(line);
+  ASSERT_NE(at, std::string::npos) << trimmed;
+  EXPECT_NEAR(std::stod(trimmed.substr(at + line.size())), 172.2, 1e-12);
+  ASSERT_EQ(flapsim_cmd("run " + (kOut / "set" / "trimmed.toml").string() + " --out " + (kOut / "set-run").string()), 0);
+  const Json r = Json::parse(read_file(kOut / "set-run" / "summary.json"));
+  EXPECT_LT(std::abs(r.find("results")->find("z_E")->number()), 1e-6);
+  // a restart of that run with another set, and a key the insect file lacks
+  std::string err;
+  std::string other = trimmed;
+  other.replace(at + line.size(), other.find('\n', at) - at - line.size(), "170.0");
+  EXPECT_EQ(flapsim_cmd("run " + write_case("set-other.toml", other) + " --out " + (kOut / "set-other").string() + " --restart " +
+                        (kOut / "set-run").string(), &err), 2) << err;
+  EXPECT_NE(err.find("flight.insect_set.kinematics.frequency_hz"), std::string::npos) << err;
+  EXPECT_EQ(flapsim_cmd("trim " + write_case("set-bad.toml", body(kInsect, "[flight.insect_set.kinematics]\nfrequncy_hz = 172.2\n")) +
+                        " --out " + (kOut / "set-bad").string(), &err), 2) << err;
+  EXPECT_NE(err.find("frequncy_hz"), std::string::npos) << err;
+}
