@@ -28,6 +28,6 @@ TEST(Progress, AResumedRunsRateCountsOnlyTheStepsItTook) {
   testing::internal::CaptureStderr();
   p.update(202, 1500, "x", true);   // two steps in ≈ 0.2 s: ≈ 10 per second, not 1 010
   const double rate = printed_rate(testing::internal::GetCapturedStderr());
-  EXPECT_GT(rate, 1.0);
-  EXPECT_LT(rate, 10.5);   // 2 steps / (≥ 0.2 s)
+  EXPECT_GT(rate, 0.0);    // a loaded host only sleeps longer: no lower bound beyond this
+  EXPECT_LT(rate, 10.5);   // 2 steps / (≥ 0.2 s); counting from step 0 it would print ≈ 1 010
 }
